@@ -1,0 +1,98 @@
+//! # m16ib-core
+//!
+//! The FANUC M-16iB of the report "Project 3: Inverse dynamics with the
+//! Fanuc Arc Mate M16iB" (Janvier & Bracher): its DH chain, the projected
+//! resolved-motion-rate inverse kinematics, exact joint rates along a path,
+//! and the Newton–Euler outward and inward recursions.
+//!
+//! The file layout is the table of contents, one algorithm per file:
+//!
+//! | module | what |
+//! |---|---|
+//! | [`robot`] | the immutable model: DH rows, ranges, speeds, inertial data, payload |
+//! | [`dh`] | the DH transform T_i of one member |
+//! | [`fk`] | the frames F_1 … F_7 |
+//! | [`jacobian`] | the geometric Jacobian and J̇θ̇ |
+//! | [`ik`] | the projected resolved-motion-rate reach loop |
+//! | [`path`] | the report's straight-line path and its s(t) profile |
+//! | [`rates`] | exact and finite-difference joint rates |
+//! | [`rnea`] | the outward (eqs. 2–10) and inward (eqs. 11–17) recursions |
+//! | [`lift`] | the whole job: path → IK → rates → torques |
+//! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
+//! | [`trj`], [`csv`], [`output`] | the report's `.trj` file, the CSV, all-or-nothing writes |
+//! | [`error`] | the one error type |
+//!
+//! Conventions: SI units and radians; frames as in the report (F_i carries
+//! joint i's axis as z; link i carries F_{i+1}); twists and Jacobian rows are
+//! ω then v in the base frame; torques are those the motors apply, positive
+//! about each joint's z axis; gravity is 9.81 m/s² along −z of the base.
+
+pub mod csv;
+pub mod dh;
+pub mod error;
+pub mod fk;
+pub mod ik;
+pub mod jacobian;
+pub mod lift;
+pub mod output;
+pub mod path;
+pub mod rates;
+pub mod rnea;
+pub mod robot;
+pub mod summary;
+pub mod trajectory;
+pub mod trj;
+
+pub use error::{Error, Result};
+pub use fk::Pose;
+pub use robot::{Payload, Robot};
+pub use trajectory::Trajectory;
+
+use nalgebra::{Matrix6, Vector6};
+
+/// The algorithms as methods, under the same names as the free functions.
+impl Robot {
+    /// Pose of F_7 in the base frame: [`fk::fk`].
+    pub fn fk(&self, q: &Vector6<f64>) -> Pose {
+        fk::fk(self, q)
+    }
+
+    /// Geometric Jacobian of O_7, rows ω then v (base frame): [`jacobian::jacobian`].
+    pub fn jacobian(&self, q: &Vector6<f64>) -> Matrix6<f64> {
+        jacobian::jacobian(self, q)
+    }
+
+    /// Projected resolved-motion-rate IK: [`ik::ik`].
+    pub fn ik(
+        &self,
+        target: &Pose,
+        q0: &Vector6<f64>,
+        opts: &ik::IkOptions,
+    ) -> Result<ik::IkSolution> {
+        ik::ik(self, target, q0, opts)
+    }
+
+    /// Motor torques τ (N·m) for θ, θ̇, θ̈: [`rnea::rnea`]. No heap allocation.
+    ///
+    /// ```
+    /// use m16ib_core::Robot;
+    /// use nalgebra::Vector6;
+    /// let robot = Robot::m16ib(2.0);
+    /// let z = Vector6::zeros();
+    /// let tau = robot.rnea(&z, &z, &z);
+    /// assert!(tau[0].abs() < 1e-9); // gravity has no moment about the vertical axis 1
+    /// ```
+    pub fn rnea(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
+        rnea::rnea(self, q, qd, qdd)
+    }
+
+    /// τ and every member's state: [`rnea::inverse_dynamics`].
+    pub fn inverse_dynamics(
+        &self,
+        q: &Vector6<f64>,
+        qd: &Vector6<f64>,
+        qdd: &Vector6<f64>,
+    ) -> rnea::Dynamics {
+        rnea::inverse_dynamics(self, q, qd, qdd)
+    }
+}

@@ -1,0 +1,139 @@
+//! The report's whole job (Annex `Tp3.m`): sample the path, solve each
+//! point's IK warm-started from the previous one, get the joint rates, run
+//! the Newton–Euler recursions.
+
+use nalgebra::Vector6;
+
+use crate::error::{Error, Result};
+use crate::ik::{ik, IkOptions};
+use crate::path::LinePath;
+use crate::rates::{exact_rates, finite_difference_rates, RateMethod};
+use crate::rnea::inverse_dynamics;
+use crate::robot::{Robot, NJ};
+use crate::trajectory::Trajectory;
+
+/// The Annex's start guess t0 (`Tp3.m`), which leads to the report's joint branch (NOTES.md item 7).
+pub const REPORT_Q0: [f64; NJ] = [
+    1.951302704,
+    -0.901889446,
+    -2.209582814,
+    -2.760929807,
+    1.598761828,
+    -3.130403303,
+];
+
+/// Largest mismatch (rad) between a joint's step and the trapezoid integral of its
+/// rates before consecutive IK solutions count as a branch jump.
+pub const BRANCH_JUMP_TOLERANCE: f64 = 1e-2;
+
+/// Everything `lift` needs besides the robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LiftSpec {
+    /// The Cartesian path.
+    pub path: LinePath,
+    /// IK start guess for the first point (rad).
+    pub q0: Vector6<f64>,
+    /// Reach-loop settings.
+    pub ik: IkOptions,
+    /// How θ̇ and θ̈ are obtained.
+    pub rates: RateMethod,
+    /// Keep every member's ω, ω̇, c, ċ, c̈, F, σ in the result.
+    pub keep_members: bool,
+}
+
+impl Default for LiftSpec {
+    /// The report's lift (see [`LinePath::default`]) from its start guess, with exact rates.
+    fn default() -> Self {
+        LiftSpec {
+            path: LinePath::default(),
+            q0: Vector6::from(REPORT_Q0),
+            ik: IkOptions::default(),
+            rates: RateMethod::Exact,
+            keep_members: false,
+        }
+    }
+}
+
+/// Plans the lift and computes its torques.
+///
+/// ```
+/// use m16ib_core::{lift::{lift, LiftSpec}, Robot};
+/// let traj = lift(&Robot::m16ib(2.0), &LiftSpec::default()).unwrap();
+/// assert_eq!(traj.len(), 251);
+/// ```
+pub fn lift(robot: &Robot, spec: &LiftSpec) -> Result<Trajectory> {
+    let path = &spec.path;
+    path.validate()?;
+    spec.ik.validate()?;
+    let n = path.len();
+    let at = |k: usize, e: Error| Error::PathPoint {
+        index: k,
+        count: n,
+        t: path.time(k),
+        source: Box::new(e),
+    };
+
+    let mut traj = Trajectory {
+        dt: path.dt,
+        ..Default::default()
+    };
+    traj.t.reserve(n);
+    traj.q.reserve(n);
+    let mut q = spec.q0;
+    let mut samples = Vec::with_capacity(n);
+    for k in 0..n {
+        let s = path.sample(path.time(k));
+        let sol = ik(robot, &s.pose, &q, &spec.ik).map_err(|e| at(k, e))?;
+        q = sol.q;
+        traj.t.push(s.t);
+        traj.q.push(q);
+        traj.ik_iterations.push(sol.iterations);
+        samples.push(s);
+    }
+
+    match spec.rates {
+        RateMethod::Exact => {
+            for (k, s) in samples.iter().enumerate() {
+                let (qd, qdd) =
+                    exact_rates(robot, &traj.q[k], &s.xd, &s.xdd).map_err(|e| at(k, e))?;
+                traj.qd.push(qd);
+                traj.qdd.push(qdd);
+            }
+            check_continuity(&traj).map_err(|(k, e)| at(k, e))?;
+        }
+        method => (traj.qd, traj.qdd) = finite_difference_rates(&traj.q, path.dt, method),
+    }
+
+    traj.tau.reserve(n);
+    for k in 0..n {
+        let d = inverse_dynamics(robot, &traj.q[k], &traj.qd[k], &traj.qdd[k]);
+        traj.tau.push(d.tau);
+        if spec.keep_members {
+            traj.members.push(d.members);
+        }
+    }
+    Ok(traj)
+}
+
+/// Each step θ_k − θ_{k−1} must match the trapezoid integral of the exact
+/// rates; a larger gap means the IK jumped to another branch.
+fn check_continuity(traj: &Trajectory) -> std::result::Result<(), (usize, Error)> {
+    for k in 1..traj.len() {
+        let step = traj.q[k] - traj.q[k - 1];
+        let integral = (traj.qd[k] + traj.qd[k - 1]) * (0.5 * traj.dt);
+        for i in 0..NJ {
+            let mismatch = (step[i] - integral[i]).abs();
+            if mismatch > BRANCH_JUMP_TOLERANCE {
+                return Err((
+                    k,
+                    Error::BranchJump {
+                        joint: i + 1,
+                        jump: step[i],
+                        mismatch,
+                    },
+                ));
+            }
+        }
+    }
+    Ok(())
+}
