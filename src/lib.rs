@@ -1,1 +1,118 @@
-//! Support for the workspace-level tests and benchmarks.
+//! Support for the workspace-level tests and benchmarks: an independent
+//! reference for the dynamics, written from the Lagrangian form
+//! τ = M(θ) θ̈ + C(θ, θ̇) θ̇ + g(θ) with every quantity in the base frame and
+//! built from forward kinematics alone (no recursion shared with
+//! `m16ib_core::rnea`).
+
+use m16ib_core::robot::{NJ, NM};
+use m16ib_core::{fk, Robot};
+use nalgebra::{Matrix3, Matrix3x6, Matrix6, Vector3, Vector6};
+
+/// Centre of mass (base frame) and the linear and angular Jacobians of
+/// member i = 1 … 7 (the payload is member 7, carried by link 6).
+pub fn member_jacobians(robot: &Robot, q: &Vector6<f64>, i: usize) -> (Vector3<f64>, Matrix3x6<f64>, Matrix3x6<f64>) {
+    let f = fk::frames(robot, q);
+    // ρ_i runs from O_i (origin of F_i = f[i−1]) in the axes of F_{i+1} = f[i],
+    // the frame member i carries (F_7 for the payload, member 7).
+    let c = f[i - 1].translation.vector + f[i.min(NJ)].rotation * robot.members[i - 1].rho;
+    let mut jv = Matrix3x6::zeros();
+    let mut jw = Matrix3x6::zeros();
+    for j in 0..i.min(NJ) {
+        let z = f[j].rotation.matrix().column(2).into_owned();
+        jw.set_column(j, &z);
+        jv.set_column(j, &z.cross(&(c - f[j].translation.vector)));
+    }
+    (c, jv, jw)
+}
+
+/// Rotation of the frame carried by member i (base frame).
+fn member_rotation(robot: &Robot, q: &Vector6<f64>, i: usize) -> Matrix3<f64> {
+    *fk::frames(robot, q)[i.min(NJ)].rotation.matrix()
+}
+
+/// The joint-space inertia matrix M(θ) = Σ m Jvᵀ Jv + Jωᵀ R I Rᵀ Jω.
+pub fn mass_matrix(robot: &Robot, q: &Vector6<f64>) -> Matrix6<f64> {
+    let mut m = Matrix6::zeros();
+    for i in 1..=NM {
+        let body = &robot.members[i - 1];
+        let (_, jv, jw) = member_jacobians(robot, q, i);
+        let r = member_rotation(robot, q, i);
+        m += body.mass * jv.transpose() * jv + jw.transpose() * (r * body.inertia * r.transpose()) * jw;
+    }
+    m
+}
+
+/// Gravity torques g(θ) = −Σ m Jvᵀ g.
+pub fn gravity_torque(robot: &Robot, q: &Vector6<f64>) -> Vector6<f64> {
+    (1..=NM)
+        .map(|i| {
+            let (_, jv, _) = member_jacobians(robot, q, i);
+            -robot.members[i - 1].mass * jv.transpose() * robot.gravity
+        })
+        .sum()
+}
+
+/// Kinetic energy ½ θ̇ᵀ M θ̇ (J).
+pub fn kinetic_energy(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>) -> f64 {
+    0.5 * (qd.transpose() * mass_matrix(robot, q) * qd)[0]
+}
+
+/// Potential energy −Σ m gᵀ c (J).
+pub fn potential_energy(robot: &Robot, q: &Vector6<f64>) -> f64 {
+    (1..=NM).map(|i| -robot.members[i - 1].mass * robot.gravity.dot(&member_jacobians(robot, q, i).0)).sum()
+}
+
+/// C(θ, θ̇) θ̇ = Ṁ θ̇ − ½ ∂(θ̇ᵀ M θ̇)/∂θ, with the derivatives of M by central
+/// differences of step `h` (error O(h²)).
+pub fn coriolis_torque(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, h: f64) -> Vector6<f64> {
+    let m_dot = (mass_matrix(robot, &(q + qd * h)) - mass_matrix(robot, &(q - qd * h))) / (2.0 * h);
+    let grad = Vector6::from_fn(|k, _| {
+        let mut e = Vector6::zeros();
+        e[k] = h;
+        (kinetic_energy(robot, &(q + e), qd) - kinetic_energy(robot, &(q - e), qd)) / (2.0 * h)
+    });
+    m_dot * qd - grad
+}
+
+/// τ = M θ̈ + C θ̇ + g: the Lagrangian reference for `Robot::rnea`.
+pub fn lagrange_torque(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
+    mass_matrix(robot, q) * qdd + coriolis_torque(robot, q, qd, 1e-5) + gravity_torque(robot, q)
+}
+
+/// A small deterministic generator (SplitMix64) for reproducible test states.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+
+    /// Six values uniform in [−a, a).
+    pub fn vector6(&mut self, a: f64) -> Vector6<f64> {
+        Vector6::from_fn(|_, _| self.range(-a, a))
+    }
+
+    /// Joint angles uniform within `fraction` of each joint's range.
+    pub fn joints(&mut self, robot: &Robot, fraction: f64) -> Vector6<f64> {
+        Vector6::from_fn(|i, _| {
+            let (mid, half) = (0.5 * (robot.q_max[i] + robot.q_min[i]), 0.5 * (robot.q_max[i] - robot.q_min[i]));
+            mid + fraction * half * self.range(-1.0, 1.0)
+        })
+    }
+}
+
+/// `../shared/testdata/NAME` beside the workspace, when it exists.
+pub fn shared_testdata(name: &str) -> Option<std::path::PathBuf> {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/testdata").join(name);
+    p.exists().then_some(p)
+}

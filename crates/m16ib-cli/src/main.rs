@@ -1,1 +1,40 @@
-fn main() {}
+//! `m16ib`: plan a motion for the FANUC M-16iB and report what every joint
+//! motor must deliver to follow it.
+
+mod args;
+mod lift_cmd;
+mod outdir;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let cli = args::Cli::parse();
+    let result = match cli.command {
+        args::Command::Lift(a) => lift_cmd::run(&a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {}", describe(&e));
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}
+
+/// The message for a core error, with parameter names spelled as flags.
+fn describe(e: &m16ib_core::Error) -> String {
+    match e {
+        m16ib_core::Error::InvalidParameter { name, value, reason } => format!("invalid --{name} {value}: {reason}"),
+        other => other.to_string(),
+    }
+}
+
+/// 2 for bad arguments (as clap's usage errors), 1 for everything else.
+fn exit_code(e: &m16ib_core::Error) -> u8 {
+    match e {
+        m16ib_core::Error::InvalidParameter { .. } => 2,
+        _ => 1,
+    }
+}

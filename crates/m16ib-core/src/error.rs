@@ -13,11 +13,7 @@ pub enum Error {
     /// An input parameter is out of its domain. `name` is the parameter's
     /// name as the user typed it (`mass`, `height`, `dt`, …).
     #[error("invalid {name} = {value}: {reason}")]
-    InvalidParameter {
-        name: &'static str,
-        value: String,
-        reason: String,
-    },
+    InvalidParameter { name: &'static str, value: String, reason: String },
 
     /// The projected resolved-motion-rate loop ran out of iterations.
     #[error(
@@ -26,24 +22,14 @@ pub enum Error {
          the pose is out of reach or too close to a singularity",
         target[0], target[1], target[2]
     )]
-    IkNotConverged {
-        target: [f64; 3],
-        iterations: usize,
-        position_residual: f64,
-        orientation_residual: f64,
-    },
+    IkNotConverged { target: [f64; 3], iterations: usize, position_residual: f64, orientation_residual: f64 },
 
     /// An IK solution (or a joint value given by the user) lies outside a joint range.
     #[error(
         "joint {joint} at {:.3}° is outside its range [{:.1}°, {:.1}°]",
         value.to_degrees(), min.to_degrees(), max.to_degrees()
     )]
-    JointOutOfRange {
-        joint: usize,
-        value: f64,
-        min: f64,
-        max: f64,
-    },
+    JointOutOfRange { joint: usize, value: f64, min: f64, max: f64 },
 
     /// The Jacobian is (numerically) singular where it must be inverted.
     #[error(
@@ -58,37 +44,22 @@ pub enum Error {
         "joint {joint} jumps by {jump:.4} rad between consecutive path points, \
          {mismatch:.4} rad more than its rates allow: the IK changed branch (a singularity is near)"
     )]
-    BranchJump {
-        joint: usize,
-        jump: f64,
-        mismatch: f64,
-    },
+    BranchJump { joint: usize, jump: f64, mismatch: f64 },
 
     /// A failure at one point of a path; `source` says what failed.
     #[error("path point {index} of {count} (t = {t:.4} s): {source}")]
-    PathPoint {
-        index: usize,
-        count: usize,
-        t: f64,
-        source: Box<Error>,
-    },
+    PathPoint { index: usize, count: usize, t: f64, source: Box<Error> },
 
-    /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    /// A file or folder could not be read, written or created; `action`
+    /// says which ("write", "create the folder", …).
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io { action: &'static str, path: PathBuf, source: std::io::Error },
 }
 
 impl Error {
     /// Shorthand for [`Error::InvalidParameter`].
     pub fn invalid(name: &'static str, value: impl ToString, reason: impl Into<String>) -> Self {
-        Error::InvalidParameter {
-            name,
-            value: value.to_string(),
-            reason: reason.into(),
-        }
+        Error::InvalidParameter { name, value: value.to_string(), reason: reason.into() }
     }
 
     /// The innermost error (through [`Error::PathPoint`] wrappers).

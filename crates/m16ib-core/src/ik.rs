@@ -11,7 +11,9 @@
 //! joint-limit cost pulling every joint toward mid-range θ̄, with
 //! W = diag(1/(θ_max − θ_min)²); it moves only the task components T leaves
 //! free, so it vanishes for the full 6-D task (the Annex swaps θ_min and θ_max
-//! and pushes away from mid-range: NOTES.md item 5).
+//! and pushes away from mid-range: NOTES.md item 5). h shrinks by
+//! [`NULL_SPACE_DECAY`] at every iteration so that the task converges to its
+//! tolerance.
 //!
 //! With the geometric Jacobian (NOTES.md item 1) the full step λ = 1 is a
 //! Newton step and converges in a few iterations.
@@ -23,6 +25,13 @@ use crate::error::{Error, Result};
 use crate::fk::{fk, Pose};
 use crate::jacobian::jacobian;
 use crate::robot::{Robot, NJ};
+
+/// Factor by which the joint-limit term h shrinks at every iteration. A
+/// constant h would hold the task residual at about |Δθ_h|² (its
+/// second-order effect on the task); shrinking it makes h a bounded nudge
+/// toward mid-range early on and lets the last iterations converge
+/// quadratically on the task.
+pub const NULL_SPACE_DECAY: f64 = 0.5;
 
 /// Which components of the orientation or position error the task controls
 /// (the report's 0, 1, 2, 3 "orientation/positions" combinations).
@@ -78,7 +87,7 @@ impl Default for IkOptions {
             orientation: TaskSelection::Full,
             position: TaskSelection::Full,
             step: 1.0,
-            null_space_gain: 1.0,
+            null_space_gain: 4.0,
             max_iterations: 100,
             position_tolerance: 1e-12,
             orientation_tolerance: 1e-12,
@@ -90,26 +99,17 @@ impl IkOptions {
     /// Checks every field's domain.
     pub fn validate(&self) -> Result<()> {
         if !(self.step > 0.0 && self.step <= 1.0) {
-            return Err(Error::invalid(
-                "step",
-                self.step,
-                "the IK step factor must lie in (0, 1]",
-            ));
+            return Err(Error::invalid("step", self.step, "the IK step factor must lie in (0, 1]"));
         }
         if !(self.null_space_gain.is_finite() && self.null_space_gain >= 0.0) {
-            return Err(Error::invalid(
-                "null_space_gain",
-                self.null_space_gain,
-                "must be finite and ≥ 0",
-            ));
+            return Err(Error::invalid("null_space_gain", self.null_space_gain, "must be finite and ≥ 0"));
         }
         if self.max_iterations == 0 {
             return Err(Error::invalid("max_iterations", 0, "must be at least 1"));
         }
-        for (name, tol) in [
-            ("position_tolerance", self.position_tolerance),
-            ("orientation_tolerance", self.orientation_tolerance),
-        ] {
+        for (name, tol) in
+            [("position_tolerance", self.position_tolerance), ("orientation_tolerance", self.orientation_tolerance)]
+        {
             if !(tol.is_finite() && tol > 0.0) {
                 return Err(Error::invalid(name, tol, "must be finite and > 0"));
             }
@@ -143,27 +143,16 @@ pub fn pose_error(current: &Pose, target: &Pose) -> (Vector3<f64>, Vector3<f64>)
 /// matrix, accurate at every angle including 0 and π.
 pub fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
     // vect(R) = sin φ a, the report's `vect`; cos φ from the trace.
-    let v = 0.5
-        * Vector3::new(
-            r[(2, 1)] - r[(1, 2)],
-            r[(0, 2)] - r[(2, 0)],
-            r[(1, 0)] - r[(0, 1)],
-        );
+    let v = 0.5 * Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]);
     let (s, c) = (v.norm(), 0.5 * (r.trace() - 1.0));
     let phi = s.atan2(c);
     if c > -0.9 {
         // φ/sin φ is smooth here; sin φ = 0 only at φ = 0.
-        return if s == 0.0 {
-            Vector3::zeros()
-        } else {
-            v * (phi / s)
-        };
+        return if s == 0.0 { Vector3::zeros() } else { v * (phi / s) };
     }
     // Near π: (R + Rᵀ)/2 − cos φ·1 = (1 − cos φ) a aᵀ; take its largest column.
     let b = 0.5 * (r + r.transpose()) - Matrix3::identity() * c;
-    let i = (0..3)
-        .max_by(|&i, &j| b[(i, i)].total_cmp(&b[(j, j)]))
-        .unwrap_or(0);
+    let i = (0..3).max_by(|&i, &j| b[(i, i)].total_cmp(&b[(j, j)])).unwrap_or(0);
     let mut a = b.column(i).normalize();
     if a.dot(&v) < 0.0 {
         a = -a;
@@ -174,14 +163,8 @@ pub fn log_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
 /// Checks that `target` is finite and its rotation orthonormal with det +1.
 pub fn check_pose(target: &Pose) -> Result<()> {
     let q = target.rotation.matrix();
-    let finite = q
-        .iter()
-        .chain(target.translation.vector.iter())
-        .all(|x| x.is_finite());
-    if !finite
-        || (q.transpose() * q - Matrix3::identity()).amax() > 1e-9
-        || (q.determinant() - 1.0).abs() > 1e-9
-    {
+    let finite = q.iter().chain(target.translation.vector.iter()).all(|x| x.is_finite());
+    if !finite || (q.transpose() * q - Matrix3::identity()).amax() > 1e-9 || (q.determinant() - 1.0).abs() > 1e-9 {
         return Err(Error::invalid(
             "pose",
             format!("{target}"),
@@ -207,11 +190,7 @@ pub fn ik(robot: &Robot, target: &Pose, q0: &Vector6<f64>, opts: &IkOptions) -> 
     opts.validate()?;
     check_pose(target)?;
     if !q0.iter().all(|x| x.is_finite()) {
-        return Err(Error::invalid(
-            "q0",
-            format!("{:?}", q0.as_slice()),
-            "must be finite",
-        ));
+        return Err(Error::invalid("q0", format!("{:?}", q0.as_slice()), "must be finite"));
     }
     let q_mid = Vector6::from(robot.q_mid());
     let w = Vector6::from_fn(|i, _| 1.0 / (robot.q_max[i] - robot.q_min[i]).powi(2));
@@ -226,12 +205,7 @@ pub fn ik(robot: &Robot, target: &Pose, q0: &Vector6<f64>, opts: &IkOptions) -> 
         let (res_o, res_p) = ((t_o * d_o).norm(), (t_p * d_p).norm());
         if res_p <= opts.position_tolerance && res_o <= opts.orientation_tolerance {
             let q = wrap_into_range(robot, q)?;
-            return Ok(IkSolution {
-                q,
-                iterations,
-                position_residual: res_p,
-                orientation_residual: res_o,
-            });
+            return Ok(IkSolution { q, iterations, position_residual: res_p, orientation_residual: res_o });
         }
         if iterations == opts.max_iterations || !(res_o.is_finite() && res_p.is_finite()) {
             return Err(Error::IkNotConverged {
@@ -252,7 +226,8 @@ pub fn ik(robot: &Robot, target: &Pose, q0: &Vector6<f64>, opts: &IkOptions) -> 
         dx.fixed_rows_mut::<3>(3).copy_from(&(d_p * opts.step));
         let mut rhs = t * dx;
         if opts.null_space_gain > 0.0 && t != Matrix6::identity() {
-            let h = -opts.null_space_gain * w.component_mul(&(q - q_mid));
+            let gain = opts.null_space_gain * NULL_SPACE_DECAY.powi(iterations as i32 - 1);
+            let h = -gain * w.component_mul(&(q - q_mid));
             rhs += (Matrix6::identity() - t) * (j * h);
         }
         // Δθ = J⁺ (T Δx + (1 − T) J h), J⁺ from the SVD (a pseudo-inverse near singularities).
@@ -260,18 +235,15 @@ pub fn ik(robot: &Robot, target: &Pose, q0: &Vector6<f64>, opts: &IkOptions) -> 
         let eps = 1e-12 * svd.singular_values.max();
         let dq = svd.solve(&rhs, eps).unwrap_or_else(|_| Vector6::zeros());
         q += dq;
-        // The Annex's overshoot correction: keep every angle within ±2π.
-        for qi in q.iter_mut() {
-            if qi.abs() > TAU {
-                *qi %= TAU;
-            }
-        }
+        // The Annex's overshoot correction, kept continuous: whole turns only
+        // for an angle that has left its range (ranges wider than 2π stay usable).
+        q = shift_into_range(robot, q);
     }
 }
 
-/// Moves each angle by whole turns into its range if it lies outside it;
-/// fails when no turn fits.
-fn wrap_into_range(robot: &Robot, mut q: Vector6<f64>) -> Result<Vector6<f64>> {
+/// Moves each angle that lies outside its range by the whole turns that
+/// bring it nearest to (ideally into) the range.
+fn shift_into_range(robot: &Robot, mut q: Vector6<f64>) -> Vector6<f64> {
     for i in 0..NJ {
         let (lo, hi) = (robot.q_min[i], robot.q_max[i]);
         if q[i] > hi {
@@ -280,5 +252,16 @@ fn wrap_into_range(robot: &Robot, mut q: Vector6<f64>) -> Result<Vector6<f64>> {
             q[i] += TAU * ((lo - q[i]) / TAU).ceil();
         }
     }
-    robot.check_range(&q).map(|_| q)
+    q
+}
+
+/// [`shift_into_range`], failing (with the unshifted angle) when a joint cannot fit its range.
+fn wrap_into_range(robot: &Robot, q: Vector6<f64>) -> Result<Vector6<f64>> {
+    let shifted = shift_into_range(robot, q);
+    robot.check_range(&shifted).map(|_| shifted).map_err(|e| match e {
+        Error::JointOutOfRange { joint, min, max, .. } => {
+            Error::JointOutOfRange { joint, value: q[joint - 1], min, max }
+        }
+        other => other,
+    })
 }

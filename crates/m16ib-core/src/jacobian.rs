@@ -18,8 +18,7 @@ pub fn jacobian(robot: &Robot, q: &Vector6<f64>) -> Matrix6<f64> {
         let e = f[i].rotation.matrix().column(2).into_owned();
         let o = f[i].translation.vector;
         j.fixed_view_mut::<3, 1>(0, i).copy_from(&e);
-        j.fixed_view_mut::<3, 1>(3, i)
-            .copy_from(&e.cross(&(p7 - o)));
+        j.fixed_view_mut::<3, 1>(3, i).copy_from(&e.cross(&(p7 - o)));
     }
     j
 }

@@ -63,12 +63,7 @@ impl Robot {
     }
 
     /// Projected resolved-motion-rate IK: [`ik::ik`].
-    pub fn ik(
-        &self,
-        target: &Pose,
-        q0: &Vector6<f64>,
-        opts: &ik::IkOptions,
-    ) -> Result<ik::IkSolution> {
+    pub fn ik(&self, target: &Pose, q0: &Vector6<f64>, opts: &ik::IkOptions) -> Result<ik::IkSolution> {
         ik::ik(self, target, q0, opts)
     }
 
@@ -87,12 +82,7 @@ impl Robot {
     }
 
     /// τ and every member's state: [`rnea::inverse_dynamics`].
-    pub fn inverse_dynamics(
-        &self,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-        qdd: &Vector6<f64>,
-    ) -> rnea::Dynamics {
+    pub fn inverse_dynamics(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> rnea::Dynamics {
         rnea::inverse_dynamics(self, q, qd, qdd)
     }
 }

@@ -13,14 +13,7 @@ use crate::robot::{Robot, NJ};
 use crate::trajectory::Trajectory;
 
 /// The Annex's start guess t0 (`Tp3.m`), which leads to the report's joint branch (NOTES.md item 7).
-pub const REPORT_Q0: [f64; NJ] = [
-    1.951302704,
-    -0.901889446,
-    -2.209582814,
-    -2.760929807,
-    1.598761828,
-    -3.130403303,
-];
+pub const REPORT_Q0: [f64; NJ] = [1.951302704, -0.901889446, -2.209582814, -2.760929807, 1.598761828, -3.130403303];
 
 /// Largest mismatch (rad) between a joint's step and the trapezoid integral of its
 /// rates before consecutive IK solutions count as a branch jump.
@@ -66,17 +59,9 @@ pub fn lift(robot: &Robot, spec: &LiftSpec) -> Result<Trajectory> {
     path.validate()?;
     spec.ik.validate()?;
     let n = path.len();
-    let at = |k: usize, e: Error| Error::PathPoint {
-        index: k,
-        count: n,
-        t: path.time(k),
-        source: Box::new(e),
-    };
+    let at = |k: usize, e: Error| Error::PathPoint { index: k, count: n, t: path.time(k), source: Box::new(e) };
 
-    let mut traj = Trajectory {
-        dt: path.dt,
-        ..Default::default()
-    };
+    let mut traj = Trajectory { dt: path.dt, ..Default::default() };
     traj.t.reserve(n);
     traj.q.reserve(n);
     let mut q = spec.q0;
@@ -94,8 +79,7 @@ pub fn lift(robot: &Robot, spec: &LiftSpec) -> Result<Trajectory> {
     match spec.rates {
         RateMethod::Exact => {
             for (k, s) in samples.iter().enumerate() {
-                let (qd, qdd) =
-                    exact_rates(robot, &traj.q[k], &s.xd, &s.xdd).map_err(|e| at(k, e))?;
+                let (qd, qdd) = exact_rates(robot, &traj.q[k], &s.xd, &s.xdd).map_err(|e| at(k, e))?;
                 traj.qd.push(qd);
                 traj.qdd.push(qdd);
             }
@@ -124,14 +108,7 @@ fn check_continuity(traj: &Trajectory) -> std::result::Result<(), (usize, Error)
         for i in 0..NJ {
             let mismatch = (step[i] - integral[i]).abs();
             if mismatch > BRANCH_JUMP_TOLERANCE {
-                return Err((
-                    k,
-                    Error::BranchJump {
-                        joint: i + 1,
-                        jump: step[i],
-                        mismatch,
-                    },
-                ));
+                return Err((k, Error::BranchJump { joint: i + 1, jump: step[i], mismatch }));
             }
         }
     }

@@ -24,15 +24,9 @@ impl Staged {
     /// Writes `bytes` to a temporary file beside `target`.
     pub fn add(&mut self, target: impl AsRef<Path>, bytes: &[u8]) -> Result<()> {
         let target = target.as_ref().to_path_buf();
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
+        let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let tmp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-        let io = |source| Error::Io {
-            path: target.clone(),
-            source,
-        };
+        let io = |source| Error::Io { action: "write", path: target.clone(), source };
         let mut f = fs::File::create(&tmp).map_err(io)?;
         self.files.push((tmp.clone(), target.clone()));
         f.write_all(bytes).and_then(|_| f.sync_all()).map_err(io)?;
@@ -48,10 +42,7 @@ impl Staged {
                 for (t, _) in &files[i..] {
                     let _ = fs::remove_file(t);
                 }
-                return Err(Error::Io {
-                    path: target.clone(),
-                    source,
-                });
+                return Err(Error::Io { action: "write", path: target.clone(), source });
             }
             done.push(target.clone());
         }

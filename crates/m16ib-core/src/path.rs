@@ -68,18 +68,10 @@ impl LinePath {
     /// Checks every field; names the offending parameter.
     pub fn validate(&self) -> Result<()> {
         if !self.start.iter().all(|x| x.is_finite()) {
-            return Err(Error::invalid(
-                "start",
-                format!("{:?}", self.start.as_slice()),
-                "must be finite",
-            ));
+            return Err(Error::invalid("start", format!("{:?}", self.start.as_slice()), "must be finite"));
         }
         crate::ik::check_pose(&pose(self.orientation, self.start)).map_err(|_| {
-            Error::invalid(
-                "orientation",
-                format!("{:?}", self.orientation.as_slice()),
-                "must be a rotation matrix",
-            )
+            Error::invalid("orientation", format!("{:?}", self.orientation.as_slice()), "must be a rotation matrix")
         })?;
         let n = self.direction.norm();
         if !n.is_finite() || (n - 1.0).abs() > 1e-9 {
@@ -90,25 +82,13 @@ impl LinePath {
             ));
         }
         if !self.height.is_finite() || self.height < 0.0 {
-            return Err(Error::invalid(
-                "height",
-                self.height,
-                "must be a finite distance ≥ 0 m",
-            ));
+            return Err(Error::invalid("height", self.height, "must be a finite distance ≥ 0 m"));
         }
         if !self.duration.is_finite() || self.duration <= 0.0 {
-            return Err(Error::invalid(
-                "time",
-                self.duration,
-                "must be a finite duration > 0 s",
-            ));
+            return Err(Error::invalid("time", self.duration, "must be a finite duration > 0 s"));
         }
         if !self.dt.is_finite() || self.dt <= 0.0 || self.dt >= self.duration {
-            return Err(Error::invalid(
-                "dt",
-                self.dt,
-                format!("must lie in (0, time) = (0, {}) s", self.duration),
-            ));
+            return Err(Error::invalid("dt", self.dt, format!("must lie in (0, time) = (0, {}) s", self.duration)));
         }
         let steps = self.duration / self.dt;
         if steps > MAX_POINTS as f64 {
@@ -122,10 +102,7 @@ impl LinePath {
             return Err(Error::invalid(
                 "dt",
                 self.dt,
-                format!(
-                    "must divide time = {} s into whole steps (it gives {steps:.4})",
-                    self.duration
-                ),
+                format!("must divide time = {} s into whole steps (it gives {steps:.4})", self.duration),
             ));
         }
         Ok(())
@@ -161,11 +138,6 @@ impl LinePath {
         let mut xdd = Vector6::zeros();
         xd.fixed_rows_mut::<3>(3).copy_from(&(d * sd));
         xdd.fixed_rows_mut::<3>(3).copy_from(&(d * sdd));
-        PathSample {
-            t,
-            pose: pose(self.orientation, self.start + d * s),
-            xd,
-            xdd,
-        }
+        PathSample { t, pose: pose(self.orientation, self.start + d * s), xd, xdd }
     }
 }

@@ -55,27 +55,12 @@ pub fn exact_rates(
 
 /// Backward differences x'_k = (x_k − x_{k−1})/dt, x'_0 = 0.
 pub fn backward_difference(x: &[Vector6<f64>], dt: f64) -> Vec<Vector6<f64>> {
-    (0..x.len())
-        .map(|k| {
-            if k == 0 {
-                Vector6::zeros()
-            } else {
-                (x[k] - x[k - 1]) / dt
-            }
-        })
-        .collect()
+    (0..x.len()).map(|k| if k == 0 { Vector6::zeros() } else { (x[k] - x[k - 1]) / dt }).collect()
 }
 
 /// Causal 4-tap moving average y_k = (x_k + x_{k−1} + x_{k−2} + x_{k−3})/4 (x_{<0} = 0, like MATLAB's `filter`).
 pub fn moving_average4(x: &[Vector6<f64>]) -> Vec<Vector6<f64>> {
-    (0..x.len())
-        .map(|k| {
-            (k.saturating_sub(3)..=k)
-                .map(|m| x[m])
-                .sum::<Vector6<f64>>()
-                / 4.0
-        })
-        .collect()
+    (0..x.len()).map(|k| (k.saturating_sub(3)..=k).map(|m| x[m]).sum::<Vector6<f64>>() / 4.0).collect()
 }
 
 /// (θ̇, θ̈) from samples by the chosen finite-difference method (not [`RateMethod::Exact`]).

@@ -56,12 +56,7 @@ fn member_transform(robot: &Robot, q: &Vector6<f64>, i: usize) -> (Matrix3<f64>,
 }
 
 /// Inverse dynamics with every member's state: eqs. (2)–(17).
-pub fn inverse_dynamics(
-    robot: &Robot,
-    q: &Vector6<f64>,
-    qd: &Vector6<f64>,
-    qdd: &Vector6<f64>,
-) -> Dynamics {
+pub fn inverse_dynamics(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Dynamics {
     let e = Vector3::z(); // eq. (2)
     let mut out = Dynamics::default();
     let mut qa = [(Matrix3::identity(), Vector3::zeros()); NM];
@@ -74,11 +69,7 @@ pub fn inverse_dynamics(
     for i in 1..=NM {
         let (qi, ai) = member_transform(robot, q, i);
         qa[i - 1] = (qi, ai);
-        let (thd, thdd) = if i <= NJ {
-            (qd[i - 1], qdd[i - 1])
-        } else {
-            (0.0, 0.0)
-        };
+        let (thd, thdd) = if i <= NJ { (qd[i - 1], qdd[i - 1]) } else { (0.0, 0.0) };
         let rho = robot.members[i - 1].rho;
         let qt = qi.transpose();
 
@@ -89,17 +80,10 @@ pub fn inverse_dynamics(
         let u = w.cross(&delta); // eq. (7): u_{i−1}
         let v_i = w_i.cross(&rho); // eq. (8)
         let cd_i = qt * (cd + u) + v_i; // eq. (9)
-        let cdd_i =
-            qt * (cdd + wd.cross(&delta) + w.cross(&u)) + wd_i.cross(&rho) + w_i.cross(&v_i); // eq. (10)
+        let cdd_i = qt * (cdd + wd.cross(&delta) + w.cross(&u)) + wd_i.cross(&rho) + w_i.cross(&v_i); // eq. (10)
 
-        out.members[i - 1] = MemberState {
-            omega: w_i,
-            omega_dot: wd_i,
-            c: c_i,
-            c_dot: cd_i,
-            c_ddot: cdd_i,
-            ..Default::default()
-        };
+        out.members[i - 1] =
+            MemberState { omega: w_i, omega_dot: wd_i, c: c_i, c_dot: cd_i, c_ddot: cdd_i, ..Default::default() };
         (w, wd, c, cd, cdd, delta) = (w_i, wd_i, c_i, cd_i, cdd_i, delta_i);
     }
 
@@ -111,11 +95,8 @@ pub fn inverse_dynamics(
         let s = &mut out.members[i - 1];
         let f_i = qi * (body.mass * s.c_ddot + f_next); // eqs. (12)–(13)
         let h_dot = body.inertia * s.omega_dot + s.omega.cross(&(body.inertia * s.omega)); // eq. (17)
-        let sigma_i = qi
-            * (h_dot
-                + (body.mass * body.rho).cross(&s.c_ddot)
-                + (qi.transpose() * ai).cross(&f_next)
-                + sigma_next); // eq. (16)
+        let sigma_i =
+            qi * (h_dot + (body.mass * body.rho).cross(&s.c_ddot) + (qi.transpose() * ai).cross(&f_next) + sigma_next); // eq. (16)
         s.f = f_i;
         s.sigma = sigma_i;
         if i <= NJ {
@@ -127,11 +108,6 @@ pub fn inverse_dynamics(
 }
 
 /// Joint torques τ only.
-pub fn rnea(
-    robot: &Robot,
-    q: &Vector6<f64>,
-    qd: &Vector6<f64>,
-    qdd: &Vector6<f64>,
-) -> Vector6<f64> {
+pub fn rnea(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
     inverse_dynamics(robot, q, qd, qdd).tau
 }

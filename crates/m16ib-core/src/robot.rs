@@ -43,40 +43,23 @@ impl Payload {
     /// A payload with a centre-of-mass offset and an inertia (both in F_7).
     pub fn new(mass_kg: f64, com: Vector3<f64>, inertia: Matrix3<f64>) -> Result<Self> {
         if !mass_kg.is_finite() || mass_kg < 0.0 {
-            return Err(Error::invalid(
-                "mass",
-                mass_kg,
-                "must be a finite number ≥ 0 kg",
-            ));
+            return Err(Error::invalid("mass", mass_kg, "must be a finite number ≥ 0 kg"));
         }
         if !com.iter().all(|x| x.is_finite()) {
-            return Err(Error::invalid(
-                "payload centre of mass",
-                format!("{:?}", com.as_slice()),
-                "must be finite",
-            ));
+            return Err(Error::invalid("payload centre of mass", format!("{:?}", com.as_slice()), "must be finite"));
         }
-        if !inertia.iter().all(|x| x.is_finite()) || (inertia - inertia.transpose()).amax() > 1e-12
-        {
+        if !inertia.iter().all(|x| x.is_finite()) || (inertia - inertia.transpose()).amax() > 1e-12 {
             return Err(Error::invalid(
                 "payload inertia",
                 format!("{:?}", inertia.as_slice()),
                 "must be a finite symmetric matrix",
             ));
         }
-        Ok(Payload {
-            mass: mass_kg,
-            com,
-            inertia,
-        })
+        Ok(Payload { mass: mass_kg, com, inertia })
     }
 
     fn inertial(&self) -> Inertial {
-        Inertial {
-            mass: self.mass,
-            rho: self.com,
-            inertia: self.inertia,
-        }
+        Inertial { mass: self.mass, rho: self.com, inertia: self.inertia }
     }
 }
 
@@ -122,15 +105,8 @@ impl Robot {
     /// assert_eq!(robot.total_mass(), 111.0);
     /// ```
     pub fn m16ib(payload_kg: f64) -> Robot {
-        debug_assert!(
-            payload_kg.is_finite() && payload_kg >= 0.0,
-            "payload_kg = {payload_kg}"
-        );
-        Self::m16ib_with_payload(Payload {
-            mass: payload_kg,
-            com: Vector3::zeros(),
-            inertia: Matrix3::zeros(),
-        })
+        debug_assert!(payload_kg.is_finite() && payload_kg >= 0.0, "payload_kg = {payload_kg}");
+        Self::m16ib_with_payload(Payload { mass: payload_kg, com: Vector3::zeros(), inertia: Matrix3::zeros() })
     }
 
     /// The M-16iB with any [`Payload`].

@@ -41,17 +41,11 @@ pub struct Summary {
 }
 
 fn peak(traj: &Trajectory, f: impl Fn(usize) -> f64, larger: impl Fn(f64, f64) -> bool) -> Peak {
-    let mut best = Peak {
-        value: f(0),
-        t: traj.t[0],
-    };
+    let mut best = Peak { value: f(0), t: traj.t[0] };
     for k in 1..traj.len() {
         let v = f(k);
         if larger(v, best.value) {
-            best = Peak {
-                value: v,
-                t: traj.t[k],
-            };
+            best = Peak { value: v, t: traj.t[k] };
         }
     }
     best
@@ -70,18 +64,12 @@ impl Summary {
                 |a, b| a < b,
             ),
         });
-        Summary {
-            points: traj.len(),
-            duration: traj.t.last().copied().unwrap_or(0.0),
-            joints,
-        }
+        Summary { points: traj.len(), duration: traj.t.last().copied().unwrap_or(0.0), joints }
     }
 
     /// True when every speed is within its limit and every angle within its range.
     pub fn within_limits(&self) -> bool {
-        self.joints
-            .iter()
-            .all(|j| j.speed.value <= j.speed_limit && j.range_margin.value >= 0.0)
+        self.joints.iter().all(|j| j.speed.value <= j.speed_limit && j.range_margin.value >= 0.0)
     }
 }
 
