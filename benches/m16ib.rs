@@ -1,1 +1,36 @@
-fn main() {}
+//! criterion benchmarks: `cargo bench --bench m16ib`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use m16ib_core::ik::IkOptions;
+use m16ib_core::lift::{lift, LiftSpec};
+use m16ib_core::Robot;
+use nalgebra::Vector6;
+use std::hint::black_box;
+
+fn benches(c: &mut Criterion) {
+    let robot = Robot::m16ib(2.0);
+    let spec = LiftSpec::default();
+    let traj = lift(&robot, &spec).unwrap();
+    let k = 125;
+    let (q, qd, qdd) = (traj.q[k], traj.qd[k], traj.qdd[k]);
+
+    c.bench_function("rnea", |b| b.iter(|| robot.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
+    c.bench_function("inverse_dynamics (every member's state)", |b| {
+        b.iter(|| robot.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd)))
+    });
+    c.bench_function("fk", |b| b.iter(|| robot.fk(black_box(&q))));
+    c.bench_function("jacobian", |b| b.iter(|| robot.jacobian(black_box(&q))));
+
+    // One path point solved from the previous point's solution, as `lift` does.
+    let target = spec.path.sample(traj.t[k]).pose;
+    let warm: Vector6<f64> = traj.q[k - 1];
+    let opts = IkOptions::default();
+    c.bench_function("ik (one warm-started path point)", |b| {
+        b.iter(|| robot.ik(black_box(&target), black_box(&warm), &opts).unwrap())
+    });
+
+    c.bench_function("lift (251 points: IK, exact rates, RNEA)", |b| b.iter(|| lift(&robot, black_box(&spec)).unwrap()));
+}
+
+criterion_group!(m16ib, benches);
+criterion_main!(m16ib);

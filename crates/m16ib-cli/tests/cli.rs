@@ -1,0 +1,128 @@
+//! The `m16ib` binary as a user runs it.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn m16ib(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
+}
+
+/// A fresh scratch folder under the target directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn lift_writes_trj_and_csv_and_a_summary() {
+    let out = scratch("lift-default");
+    let o = m16ib(&["lift", "--mass", "2", "--height", "0.2", "--time", "10", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let trj = std::fs::read_to_string(out.join("lift.trj")).unwrap();
+    assert_eq!(trj.lines().count(), 252);
+    assert!(trj.starts_with("       251    0.04000 \n1.951302704 -0.883049799 -2.258167628 "), "{}", &trj[..80]);
+    let csv = std::fs::read_to_string(out.join("lift.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 252);
+    assert!(csv.starts_with("t,q1,q2,q3,q4,q5,q6,qd1,"));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    for needle in ["peak |tau|", "limit", "range margin", "wrote", "took"] {
+        assert!(stdout.contains(needle), "summary lacks {needle:?}:\n{stdout}");
+    }
+    // Joint 2 carries the largest torque, about 245 N·m.
+    let row2 = stdout.lines().find(|l| l.trim_start().starts_with("2 ")).unwrap();
+    let peak: f64 = row2.split_whitespace().nth(1).unwrap().parse().unwrap();
+    assert!((peak - 244.9).abs() < 0.5, "{row2}");
+    // Only the two outputs, no temporaries.
+    let mut names: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+    names.sort();
+    assert_eq!(names, ["lift.csv", "lift.trj"]);
+}
+
+#[test]
+fn csv_angles_agree_with_the_trj() {
+    let out = scratch("lift-agree");
+    let o = m16ib(&["lift", "--time", "2", "--dt", "0.01", "--height", "0.05", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let trj = std::fs::read_to_string(out.join("lift.trj")).unwrap();
+    let csv = std::fs::read_to_string(out.join("lift.csv")).unwrap();
+    assert!(trj.starts_with("       201    0.01000 \n"));
+    for (t, c) in trj.lines().skip(1).zip(csv.lines().skip(1)) {
+        let tq: Vec<f64> = t.split(' ').map(|f| f.parse().unwrap()).collect();
+        let cq: Vec<f64> = c.split(',').map(|f| f.parse().unwrap()).collect();
+        for i in 0..6 {
+            assert!((tq[i] - cq[1 + i]).abs() <= 5e-10 + 1e-15);
+        }
+    }
+}
+
+/// Runs `lift` with `args` into a fresh folder and checks the refusal.
+fn refused(name: &str, args: &[&str], mention: &str) {
+    let out = scratch(name);
+    let mut all = vec!["lift"];
+    all.extend_from_slice(args);
+    let out_s = out.to_str().unwrap().to_string();
+    if !args.contains(&"--out") {
+        all.extend_from_slice(&["--out", &out_s]);
+    }
+    let o = m16ib(&all);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{args:?} was accepted");
+    assert!(o.status.code().is_some(), "{args:?} killed the process (panic or signal)");
+    assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+    assert!(stderr.contains(mention), "{args:?}: message does not mention {mention:?}: {stderr}");
+    assert!(!out.exists(), "{args:?} left {} behind", out.display());
+}
+
+#[test]
+fn bad_numbers_are_refused_by_name() {
+    refused("neg-mass", &["--mass", "-2"], "--mass");
+    refused("nan-mass", &["--mass", "NaN"], "--mass");
+    refused("inf-mass", &["--mass", "inf"], "--mass");
+    refused("text-mass", &["--mass", "two"], "--mass");
+    refused("neg-height", &["--height", "-0.2"], "--height");
+    refused("text-height", &["--height", "0.2m"], "--height");
+    refused("zero-time", &["--time", "0"], "--time");
+    refused("neg-time", &["--time", "-10"], "--time");
+    refused("zero-dt", &["--dt", "0"], "--dt");
+    refused("neg-dt", &["--dt", "-0.04"], "--dt");
+    refused("big-dt", &["--dt", "10"], "--dt");
+    refused("odd-dt", &["--dt", "0.03"], "--dt");
+    refused("tiny-dt", &["--dt", "1e-9"], "--dt");
+    refused("short-start", &["--start", "1,2"], "--start");
+    refused("zero-direction", &["--direction", "0,0,0"], "--direction");
+    refused("bad-rates", &["--rates", "magic"], "--rates");
+}
+
+#[test]
+fn an_unreachable_height_names_the_path_point() {
+    refused("too-high", &["--height", "5"], "path point");
+    refused("too-high-2", &["--height", "5"], "out of reach");
+}
+
+#[test]
+fn an_unwritable_output_is_refused_without_leftovers() {
+    let base = scratch("unwritable");
+    std::fs::create_dir_all(&base).unwrap();
+    let file = base.join("a-file");
+    std::fs::write(&file, b"x").unwrap();
+    let target = file.join("sub");
+    let o = m16ib(&["lift", "--out", target.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("output folder") && stderr.contains("a-file"), "{stderr}");
+    let names: Vec<_> = std::fs::read_dir(&base).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names, ["a-file"]);
+}
+
+#[test]
+fn a_failed_run_keeps_earlier_outputs_intact() {
+    let out = scratch("keep-earlier");
+    let dir = out.to_str().unwrap();
+    assert!(m16ib(&["lift", "--out", dir]).status.success());
+    let before = std::fs::read(out.join("lift.trj")).unwrap();
+    let o = m16ib(&["lift", "--height", "5", "--out", dir]);
+    assert!(!o.status.success());
+    assert_eq!(std::fs::read(out.join("lift.trj")).unwrap(), before);
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 2);
+}
