@@ -15,6 +15,11 @@ fn benches(c: &mut Criterion) {
     let (q, qd, qdd) = (traj.q[k], traj.qd[k], traj.qdd[k]);
 
     c.bench_function("rnea", |b| b.iter(|| robot.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
+    let fast = m16ib_core::rnea_fast::DhDynamics::new(&robot);
+    c.bench_function("rnea_fast", |b| b.iter(|| fast.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
+    c.bench_function("rnea (report form, plain)", |b| {
+        b.iter(|| m16ib_core::rnea::rnea(&robot, black_box(&q), black_box(&qd), black_box(&qdd)))
+    });
     c.bench_function("inverse_dynamics (every member's state)", |b| {
         b.iter(|| robot.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd)))
     });
@@ -29,7 +34,9 @@ fn benches(c: &mut Criterion) {
         b.iter(|| robot.ik(black_box(&target), black_box(&warm), &opts).unwrap())
     });
 
-    c.bench_function("lift (251 points: IK, exact rates, RNEA)", |b| b.iter(|| lift(&robot, black_box(&spec)).unwrap()));
+    c.bench_function("lift (251 points: IK, exact rates, RNEA)", |b| {
+        b.iter(|| lift(&robot, black_box(&spec)).unwrap())
+    });
 }
 
 criterion_group!(m16ib, benches);

@@ -14,7 +14,7 @@ pub fn member_jacobians(robot: &Robot, q: &Vector6<f64>, i: usize) -> (Vector3<f
     let f = fk::frames(robot, q);
     // ρ_i runs from O_i (origin of F_i = f[i−1]) in the axes of F_{i+1} = f[i],
     // the frame member i carries (F_7 for the payload, member 7).
-    let c = f[i - 1].translation.vector + f[i.min(NJ)].rotation * robot.members[i - 1].rho;
+    let c = f[i - 1].translation.vector + f[i.min(NJ)].rotation * robot.members()[i - 1].rho;
     let mut jv = Matrix3x6::zeros();
     let mut jw = Matrix3x6::zeros();
     for j in 0..i.min(NJ) {
@@ -34,7 +34,7 @@ fn member_rotation(robot: &Robot, q: &Vector6<f64>, i: usize) -> Matrix3<f64> {
 pub fn mass_matrix(robot: &Robot, q: &Vector6<f64>) -> Matrix6<f64> {
     let mut m = Matrix6::zeros();
     for i in 1..=NM {
-        let body = &robot.members[i - 1];
+        let body = &robot.members()[i - 1];
         let (_, jv, jw) = member_jacobians(robot, q, i);
         let r = member_rotation(robot, q, i);
         m += body.mass * jv.transpose() * jv + jw.transpose() * (r * body.inertia * r.transpose()) * jw;
@@ -47,7 +47,7 @@ pub fn gravity_torque(robot: &Robot, q: &Vector6<f64>) -> Vector6<f64> {
     (1..=NM)
         .map(|i| {
             let (_, jv, _) = member_jacobians(robot, q, i);
-            -robot.members[i - 1].mass * jv.transpose() * robot.gravity
+            -robot.members()[i - 1].mass * jv.transpose() * robot.gravity()
         })
         .sum()
 }
@@ -59,7 +59,7 @@ pub fn kinetic_energy(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>) -> f64
 
 /// Potential energy −Σ m gᵀ c (J).
 pub fn potential_energy(robot: &Robot, q: &Vector6<f64>) -> f64 {
-    (1..=NM).map(|i| -robot.members[i - 1].mass * robot.gravity.dot(&member_jacobians(robot, q, i).0)).sum()
+    (1..=NM).map(|i| -robot.members()[i - 1].mass * robot.gravity().dot(&member_jacobians(robot, q, i).0)).sum()
 }
 
 /// C(θ, θ̇) θ̇ = Ṁ θ̇ − ½ ∂(θ̇ᵀ M θ̇)/∂θ, with the derivatives of M by central
@@ -105,7 +105,8 @@ impl Rng {
     /// Joint angles uniform within `fraction` of each joint's range.
     pub fn joints(&mut self, robot: &Robot, fraction: f64) -> Vector6<f64> {
         Vector6::from_fn(|i, _| {
-            let (mid, half) = (0.5 * (robot.q_max[i] + robot.q_min[i]), 0.5 * (robot.q_max[i] - robot.q_min[i]));
+            let (mid, half) =
+                (0.5 * (robot.q_max()[i] + robot.q_min()[i]), 0.5 * (robot.q_max()[i] - robot.q_min()[i]));
             mid + fraction * half * self.range(-1.0, 1.0)
         })
     }

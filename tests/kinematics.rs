@@ -136,8 +136,9 @@ fn ik_position_only_task_reaches_the_point_and_uses_the_null_space() {
     let start = q + Vector6::new(0.1, -0.1, 0.1, 0.3, -0.2, 0.4);
     // The joint-limit cost Σ ((θ − θ̄)/(θ_max − θ_min))² that h descends.
     let mid = Vector6::from(robot.q_mid());
-    let cost =
-        |q: &Vector6<f64>| (0..6).map(|i| ((q[i] - mid[i]) / (robot.q_max[i] - robot.q_min[i])).powi(2)).sum::<f64>();
+    let cost = |q: &Vector6<f64>| {
+        (0..6).map(|i| ((q[i] - mid[i]) / (robot.q_max()[i] - robot.q_min()[i])).powi(2)).sum::<f64>()
+    };
     let mut costs = vec![];
     for gain in [0.0, 4.0, 16.0] {
         let opts = IkOptions { orientation: TaskSelection::None, null_space_gain: gain, ..Default::default() };

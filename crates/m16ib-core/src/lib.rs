@@ -17,6 +17,8 @@
 //! | [`path`] | the report's straight-line path and its s(t) profile |
 //! | [`rates`] | exact and finite-difference joint rates |
 //! | [`rnea`] | the outward (eqs. 2–10) and inward (eqs. 11–17) recursions |
+//! | [`rnea_fast`] | the same recursion specialised for speed (behind `Robot::rnea`) |
+//! | [`trig`] | sin and cos together, fast |
 //! | [`lift`] | the whole job: path → IK → rates → torques |
 //! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
 //! | [`trj`], [`csv`], [`output`] | the report's `.trj` file, the CSV, all-or-nothing writes |
@@ -38,14 +40,16 @@ pub mod output;
 pub mod path;
 pub mod rates;
 pub mod rnea;
+pub mod rnea_fast;
 pub mod robot;
 pub mod summary;
 pub mod trajectory;
+pub mod trig;
 pub mod trj;
 
 pub use error::{Error, Result};
 pub use fk::Pose;
-pub use robot::{Payload, Robot};
+pub use robot::{Inertial, JointLimits, Payload, Robot};
 pub use trajectory::Trajectory;
 
 use nalgebra::{Matrix6, Vector6};
@@ -67,7 +71,8 @@ impl Robot {
         ik::ik(self, target, q0, opts)
     }
 
-    /// Motor torques τ (N·m) for θ, θ̇, θ̈: [`rnea::rnea`]. No heap allocation.
+    /// Motor torques τ (N·m) for θ, θ̇, θ̈: the recursion of [`rnea::rnea`] in
+    /// its fast form ([`rnea_fast`]), equal to it within 1e-12 relative. No heap allocation.
     ///
     /// ```
     /// use m16ib_core::Robot;
@@ -77,8 +82,14 @@ impl Robot {
     /// let tau = robot.rnea(&z, &z, &z);
     /// assert!(tau[0].abs() < 1e-9); // gravity has no moment about the vertical axis 1
     /// ```
+    #[inline]
     pub fn rnea(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
-        rnea::rnea(self, q, qd, qdd)
+        self.fast.rnea(q, qd, qdd)
+    }
+
+    /// True when [`Robot::rnea`] runs the code specialised for the M-16iB's links 1–5.
+    pub fn rnea_is_specialised(&self) -> bool {
+        self.fast.is_specialised()
     }
 
     /// τ and every member's state: [`rnea::inverse_dynamics`].

@@ -6,6 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::dh::DhRow;
 use crate::error::{Error, Result};
+use crate::rnea_fast::DhDynamics;
 
 /// Number of joints.
 pub const NJ: usize = 6;
@@ -64,22 +65,30 @@ impl Payload {
 }
 
 /// A six-joint serial arm in the report's DH convention, with its dynamics
-/// data and a payload. Build one with [`Robot::m16ib`].
+/// data and a payload. Immutable: build one with [`Robot::m16ib`] or
+/// [`Robot::from_dh`], read it through the accessors, and derive variants
+/// with [`Robot::with_payload`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
-    /// DH rows of members 1…6.
-    pub dh: [DhRow; NJ],
+    pub(crate) dh: [DhRow; NJ],
+    pub(crate) q_min: [f64; NJ],
+    pub(crate) q_max: [f64; NJ],
+    pub(crate) qd_max: [f64; NJ],
+    pub(crate) members: [Inertial; NM],
+    pub(crate) gravity: Vector3<f64>,
+    /// The constants of the fast recursion, derived from the above.
+    pub(crate) fast: DhDynamics,
+}
+
+/// The joint limits of a [`Robot`] (rad, rad/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointLimits {
     /// Lower joint limits θ_min (rad).
     pub q_min: [f64; NJ],
     /// Upper joint limits θ_max (rad).
     pub q_max: [f64; NJ],
     /// Maximum joint speeds (rad/s).
     pub qd_max: [f64; NJ],
-    /// Members 1…7: the six links, then the payload.
-    pub members: [Inertial; NM],
-    /// Gravity in the base frame (m/s²); it enters the recursion as the base
-    /// acceleration c̈_0 = −g.
-    pub gravity: Vector3<f64>,
 }
 
 /// Standard gravity (m/s²), the report's 9.81.
@@ -111,6 +120,10 @@ impl Robot {
 
     /// The M-16iB with any [`Payload`].
     pub fn m16ib_with_payload(payload: Payload) -> Robot {
+        Self::m16ib_parts(payload)
+    }
+
+    fn m16ib_parts(payload: Payload) -> Robot {
         use std::f64::consts::FRAC_PI_2;
         let dh = |a, b, alpha| DhRow { a, b, alpha };
         let range_deg = [170.0, 125.0, 230.0, 200.0, 140.0, 450.0_f64];
@@ -120,8 +133,8 @@ impl Robot {
             rho: Vector3::from(rho),
             inertia: Matrix3::from_diagonal(&Vector3::from(i)),
         };
-        Robot {
-            dh: [
+        Robot::assemble(
+            [
                 dh(0.15, 0.525, -FRAC_PI_2),
                 dh(0.77, 0.0, 0.0),
                 dh(0.10, 0.0, FRAC_PI_2),
@@ -129,10 +142,12 @@ impl Robot {
                 dh(0.0, 0.0, FRAC_PI_2),
                 dh(0.0, 0.10, 0.0),
             ],
-            q_min: range_deg.map(|d: f64| -d.to_radians()),
-            q_max: range_deg.map(|d: f64| d.to_radians()),
-            qd_max: speed_deg.map(|d: f64| d.to_radians()),
-            members: [
+            JointLimits {
+                q_min: range_deg.map(|d: f64| -d.to_radians()),
+                q_max: range_deg.map(|d: f64| d.to_radians()),
+                qd_max: speed_deg.map(|d: f64| d.to_radians()),
+            },
+            [
                 link(39.0, [0.07, -0.26, 0.0], [3.1, 3.0, 3.0]),
                 link(27.0, [0.35, 0.0, 0.0], [0.3, 2.9, 3.0]),
                 link(25.0, [0.05, 0.0, 0.02], [1.1, 1.1, 1.1]),
@@ -141,8 +156,116 @@ impl Robot {
                 link(0.5, [0.0, 0.0, 0.05], [0.2, 0.2, 0.1]),
                 payload.inertial(),
             ],
-            gravity: Vector3::new(0.0, 0.0, -G),
+            Vector3::new(0.0, 0.0, -G),
+        )
+    }
+
+    fn assemble(dh: [DhRow; NJ], limits: JointLimits, members: [Inertial; NM], gravity: Vector3<f64>) -> Robot {
+        let mut robot = Robot {
+            dh,
+            q_min: limits.q_min,
+            q_max: limits.q_max,
+            qd_max: limits.qd_max,
+            members,
+            gravity,
+            fast: DhDynamics::placeholder(),
+        };
+        robot.fast = DhDynamics::new(&robot);
+        robot
+    }
+
+    /// Any six-joint arm in the report's DH convention: its DH rows, joint
+    /// limits, links 1…6 (ρ_i and I_i in F_{i+1}), payload and gravity (base frame).
+    /// Every number must be finite, θ_min < θ_max, speeds and masses ≥ 0,
+    /// inertias symmetric; the error names the first offending value.
+    pub fn from_dh(
+        dh: [DhRow; NJ],
+        limits: JointLimits,
+        links: [Inertial; NJ],
+        payload: Payload,
+        gravity: Vector3<f64>,
+    ) -> Result<Robot> {
+        for (i, row) in dh.iter().enumerate() {
+            if ![row.a, row.b, row.alpha].iter().all(|x| x.is_finite()) {
+                return Err(Error::invalid("dh", format!("row {}: {row:?}", i + 1), "must be finite"));
+            }
         }
+        for i in 0..NJ {
+            let (lo, hi, v) = (limits.q_min[i], limits.q_max[i], limits.qd_max[i]);
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return Err(Error::invalid(
+                    "joint range",
+                    format!("joint {}: [{lo}, {hi}]", i + 1),
+                    "needs finite θ_min < θ_max",
+                ));
+            }
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::invalid("joint speed", format!("joint {}: {v}", i + 1), "must be finite and > 0"));
+            }
+            let l = &links[i];
+            Payload::new(l.mass, l.rho, l.inertia).map_err(|e| match e {
+                Error::InvalidParameter { value, reason, .. } => {
+                    Error::InvalidParameter { name: "link", value: format!("link {}: {value}", i + 1), reason }
+                }
+                other => other,
+            })?;
+        }
+        Payload::new(payload.mass, payload.com, payload.inertia)?;
+        if !gravity.iter().all(|x| x.is_finite()) {
+            return Err(Error::invalid("gravity", format!("{:?}", gravity.as_slice()), "must be finite"));
+        }
+        let mut members = [payload.inertial(); NM];
+        members[..NJ].copy_from_slice(&links);
+        Ok(Robot::assemble(dh, limits, members, gravity))
+    }
+
+    /// The same robot carrying another payload.
+    pub fn with_payload(&self, payload: Payload) -> Robot {
+        let mut members = self.members;
+        members[NJ] = payload.inertial();
+        Robot::assemble(self.dh, self.limits(), members, self.gravity)
+    }
+
+    /// DH rows of members 1…6.
+    pub fn dh(&self) -> &[DhRow; NJ] {
+        &self.dh
+    }
+
+    /// Joint ranges and speeds.
+    pub fn limits(&self) -> JointLimits {
+        JointLimits { q_min: self.q_min, q_max: self.q_max, qd_max: self.qd_max }
+    }
+
+    /// Lower joint limits θ_min (rad).
+    pub fn q_min(&self) -> &[f64; NJ] {
+        &self.q_min
+    }
+
+    /// Upper joint limits θ_max (rad).
+    pub fn q_max(&self) -> &[f64; NJ] {
+        &self.q_max
+    }
+
+    /// Maximum joint speeds (rad/s).
+    pub fn qd_max(&self) -> &[f64; NJ] {
+        &self.qd_max
+    }
+
+    /// Members 1…7: the six links, then the payload.
+    pub fn members(&self) -> &[Inertial; NM] {
+        &self.members
+    }
+
+    /// The payload (member 7).
+    pub fn payload(&self) -> Payload {
+        let p = self.members[NJ];
+        Payload { mass: p.mass, com: p.rho, inertia: p.inertia }
+    }
+
+    /// Gravity in the base frame (m/s²); it enters the recursion as the base
+    /// acceleration c̈_0 = −g.
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
     }
 
     /// Robot plus payload mass (kg).

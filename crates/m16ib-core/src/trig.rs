@@ -1,0 +1,113 @@
+//! sin and cos of one angle together, in about a third of the time of two
+//! libm calls, for the hot loops (RNEA, FK, IK).
+//!
+//! Cody–Waite reduction r = x − k·π/2 with π/2 split in three parts (the
+//! first two have 33 significant bits, so k·P1 and k·P2 are exact for
+//! |k| < 2²⁰), then the Taylor series of sin and cos on |r| ≤ π/4 to degree
+//! 17 and 18 (truncation below 1e-19) and the quadrant of k. The result is
+//! within a few ulp of `f64::sin_cos`; |x| ≥ 1e5 and non-finite x fall back to it.
+
+use std::f64::consts::FRAC_2_PI;
+
+const P1: f64 = 1.570_796_326_734_125_6; // π/2, first 33 bits
+const P2: f64 = 6.077_100_506_303_966e-11; // next 33 bits
+const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5·2⁵²
+const P3: f64 = 2.022_266_248_795_950_6e-21; // the rest
+
+/// (sin x, cos x).
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if !(x.abs() < 1e5) {
+        return x.sin_cos();
+    }
+    kernel(x)
+}
+
+/// sin and cos of six angles at once; the branch-free kernel vectorises.
+#[inline]
+pub fn sin_cos6(x: &[f64; 6]) -> ([f64; 6], [f64; 6]) {
+    let (mut s, mut c) = ([0.0; 6], [0.0; 6]);
+    for i in 0..6 {
+        (s[i], c[i]) = kernel(x[i]);
+    }
+    if !x.iter().all(|x| x.abs() < 1e5) {
+        for i in 0..6 {
+            (s[i], c[i]) = x[i].sin_cos();
+        }
+    }
+    (s, c)
+}
+
+/// The reduction and series for |x| < 1e5, without branches.
+#[inline(always)]
+fn kernel(x: f64) -> (f64, f64) {
+    // k = round(2x/π) by the 1.5·2⁵² trick (no libm `round` on baseline x86-64);
+    // the low bits of the shifted value are k mod 4.
+    let shifted = x * FRAC_2_PI + MAGIC;
+    let n = shifted.to_bits();
+    let k = shifted - MAGIC;
+    let r = ((x - k * P1) - k * P2) - k * P3;
+    let r2 = r * r;
+    // Taylor coefficients (−1)ⁿ/(2n+1)! and (−1)ⁿ/(2n)!, Horner from the top.
+    let s = r + r
+        * r2
+        * (-1.0 / 6.0
+            + r2 * (1.0 / 120.0
+                + r2 * (-1.0 / 5040.0
+                    + r2 * (1.0 / 362_880.0
+                        + r2 * (-1.0 / 39_916_800.0
+                            + r2 * (1.0 / 6_227_020_800.0
+                                + r2 * (-1.0 / 1_307_674_368_000.0 + r2 * (1.0 / 355_687_428_096_000.0))))))));
+    let c = 1.0
+        + r2 * (-0.5
+            + r2 * (1.0 / 24.0
+                + r2 * (-1.0 / 720.0
+                    + r2 * (1.0 / 40_320.0
+                        + r2 * (-1.0 / 3_628_800.0
+                            + r2 * (1.0 / 479_001_600.0
+                                + r2 * (-1.0 / 87_178_291_200.0
+                                    + r2 * (1.0 / 20_922_789_888_000.0 + r2 * (-1.0 / 6_402_373_705_728_000.0)))))))));
+    // Quadrant n mod 4 with bit masks: swap for odd n, flip the sign of sin
+    // for n ∈ {2, 3} and of cos for n ∈ {1, 2}.
+    let swap = 0u64.wrapping_sub(n & 1);
+    let (sb, cb) = (s.to_bits(), c.to_bits());
+    let a = (sb & !swap) | (cb & swap);
+    let b = (cb & !swap) | (sb & swap);
+    let sign_s = (n & 2) << 62;
+    let sign_c = (n.wrapping_add(1) & 2) << 62;
+    (f64::from_bits(a ^ sign_s), f64::from_bits(b ^ sign_c))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sin_cos;
+
+    #[test]
+    fn agrees_with_libm_to_a_few_ulp() {
+        let mut worst = 0.0_f64;
+        let mut x = -50.0;
+        while x < 50.0 {
+            let (s, c) = sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            x += 0.000_37;
+        }
+        assert!(worst < 4e-16, "worst error {worst:e}");
+        for x in [0.0, -0.0, 1e-300, std::f64::consts::FRAC_PI_4, 1e5, -1e6, 3e7] {
+            let ((s, c), (s0, c0)) = (sin_cos(x), x.sin_cos());
+            assert!((s - s0).abs() < 4e-16 && (c - c0).abs() < 4e-16, "x = {x}");
+        }
+        let (s, c) = sin_cos(f64::NAN);
+        assert!(s.is_nan() && c.is_nan());
+        let x = [0.1, -2.0, 3.5, 1e6, -7.0, 40.0];
+        let (s6, c6) = super::sin_cos6(&x);
+        for i in 0..6 {
+            assert!((s6[i] - x[i].sin()).abs() < 4e-16 && (c6[i] - x[i].cos()).abs() < 4e-16);
+        }
+        let y = [0.1, -2.0, 3.5, -1e4, -7.0, 40.0];
+        let (s6, c6) = super::sin_cos6(&y);
+        for i in 0..6 {
+            assert_eq!((s6[i], c6[i]), sin_cos(y[i]));
+        }
+    }
+}
