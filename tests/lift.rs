@@ -90,7 +90,8 @@ fn finite_difference_rates_lag_the_exact_ones() {
     let fd = lift(&robot, &LiftSpec { rates: RateMethod::FiniteDifference, ..Default::default() }).unwrap();
     let filtered =
         lift(&robot, &LiftSpec { rates: RateMethod::FiniteDifferenceFiltered, ..Default::default() }).unwrap();
-    assert_eq!(fd.q, exact.q);
+    // The same IK solutions (the warm starts differ, so to the IK tolerance).
+    assert!(fd.q.iter().zip(&exact.q).all(|(a, b)| (a - b).amax() < 1e-11));
     for k in 1..exact.len() {
         // A backward difference is the central difference at t_k − dt/2.
         let mid = (exact.qd[k] + exact.qd[k - 1]) / 2.0;

@@ -20,11 +20,26 @@ pub struct DhRow {
 }
 
 impl DhRow {
+    /// (sin α_i, cos α_i), exact for the twists 0 and ±90° (f64's cos(π/2) is 6e-17, not 0).
+    #[inline]
+    pub fn twist_sin_cos(&self) -> (f64, f64) {
+        use std::f64::consts::FRAC_PI_2;
+        if self.alpha == 0.0 {
+            (0.0, 1.0)
+        } else if self.alpha == FRAC_PI_2 {
+            (1.0, 0.0)
+        } else if self.alpha == -FRAC_PI_2 {
+            (-1.0, 0.0)
+        } else {
+            self.alpha.sin_cos()
+        }
+    }
+
     /// (Q_i, a_i) for the joint angle θ_i.
     #[inline]
     pub fn transform(&self, theta: f64) -> (Matrix3<f64>, Vector3<f64>) {
         let (s, c) = theta.sin_cos();
-        let (sa, ca) = self.alpha.sin_cos();
+        let (sa, ca) = self.twist_sin_cos();
         let q = Matrix3::new(
             c,
             -ca * s,

@@ -2,9 +2,10 @@
 //! F_1 … F_7 in the base frame, F_{i+1} = F_i · T_i with F_1 the base.
 //! F_7 is the flange (the tool transform is the identity).
 
-use nalgebra::{IsometryMatrix3, Rotation3, Translation3, Vector6};
+use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3, Vector6};
 
 use crate::robot::{Robot, NJ};
+use crate::trig::sin_cos6;
 
 /// A rigid transform with an exact rotation matrix (no quaternion round trip).
 pub type Pose = IsometryMatrix3<f64>;
@@ -15,11 +16,27 @@ pub fn pose(q: nalgebra::Matrix3<f64>, p: nalgebra::Vector3<f64>) -> Pose {
 }
 
 /// All frames F_1 … F_7 in the base frame: `frames[k]` is F_{k+1}.
+///
+/// F_{i+1} = F_i T_i column by column: with X, Y, Z the axes of F_i,
+/// x_{i+1} = c X + s Y, y_{i+1} = cα (−s X + c Y) + sα Z,
+/// z_{i+1} = sα (s X − c Y) + cα Z and O_{i+1} = O_i + a x_{i+1} + b Z.
 pub fn frames(robot: &Robot, q: &Vector6<f64>) -> [Pose; NJ + 1] {
+    let (sin, cos) = sin_cos6(&[q[0], q[1], q[2], q[3], q[4], q[5]]);
+    let mut r = Matrix3::identity();
+    let mut o = Vector3::zeros();
     let mut f = [Pose::identity(); NJ + 1];
     for i in 0..NJ {
-        let (qi, ai) = robot.dh[i].transform(q[i]);
-        f[i + 1] = f[i] * pose(qi, ai);
+        let row = &robot.dh[i];
+        let (sa, ca) = row.twist_sin_cos();
+        let (s, c) = (sin[i], cos[i]);
+        let (x, y, z) = (r.column(0).into_owned(), r.column(1).into_owned(), r.column(2).into_owned());
+        let xn = x * c + y * s;
+        let u = y * c - x * s; // −s X + c Y
+        let yn = u * ca + z * sa;
+        let zn = z * ca - u * sa;
+        o += xn * row.a + z * row.b;
+        r = Matrix3::from_columns(&[xn, yn, zn]);
+        f[i + 1] = pose(r, o);
     }
     f
 }

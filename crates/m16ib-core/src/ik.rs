@@ -22,8 +22,9 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use std::f64::consts::TAU;
 
 use crate::error::{Error, Result};
-use crate::fk::{fk, Pose};
-use crate::jacobian::jacobian;
+use crate::fk::{frames, Pose};
+use crate::jacobian::jacobian_from_frames;
+use crate::rates::JacobianSolver;
 use crate::robot::{Robot, NJ};
 
 /// Factor by which the joint-limit term h shrinks at every iteration. A
@@ -198,7 +199,8 @@ pub fn ik(robot: &Robot, target: &Pose, q0: &Vector6<f64>, opts: &IkOptions) -> 
     let mut q = *q0;
     let mut iterations = 0;
     loop {
-        let current = fk(robot, &q);
+        let f = frames(robot, &q);
+        let current = f[NJ];
         let e = current.rotation.matrix().column(2).into_owned();
         let (t_o, t_p) = (opts.orientation.matrix(&e), opts.position.matrix(&e));
         let (d_o, d_p) = pose_error(&current, target);
@@ -217,7 +219,7 @@ pub fn ik(robot: &Robot, target: &Pose, q0: &Vector6<f64>, opts: &IkOptions) -> 
         }
         iterations += 1;
 
-        let j = jacobian(robot, &q);
+        let j = jacobian_from_frames(&f);
         let mut t = Matrix6::zeros();
         t.fixed_view_mut::<3, 3>(0, 0).copy_from(&t_o);
         t.fixed_view_mut::<3, 3>(3, 3).copy_from(&t_p);
@@ -230,10 +232,16 @@ pub fn ik(robot: &Robot, target: &Pose, q0: &Vector6<f64>, opts: &IkOptions) -> 
             let h = -gain * w.component_mul(&(q - q_mid));
             rhs += (Matrix6::identity() - t) * (j * h);
         }
-        // Δθ = J⁺ (T Δx + (1 − T) J h), J⁺ from the SVD (a pseudo-inverse near singularities).
-        let svd = j.svd(true, true);
-        let eps = 1e-12 * svd.singular_values.max();
-        let dq = svd.solve(&rhs, eps).unwrap_or_else(|_| Vector6::zeros());
+        // Δθ = J⁺ (T Δx + (1 − T) J h): by LU where J is well conditioned, else
+        // from the SVD (a pseudo-inverse near singularities).
+        let dq = match JacobianSolver::new(&j).and_then(|lu| lu.solve(&rhs)) {
+            Ok(dq) => dq,
+            Err(_) => {
+                let svd = j.svd(true, true);
+                let eps = 1e-12 * svd.singular_values.max();
+                svd.solve(&rhs, eps).unwrap_or_else(|_| Vector6::zeros())
+            }
+        };
         q += dq;
         // The Annex's overshoot correction, kept continuous: whole turns only
         // for an angle that has left its range (ranges wider than 2π stay usable).

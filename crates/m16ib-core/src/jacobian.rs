@@ -6,12 +6,16 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use crate::fk::frames;
+use crate::fk::{frames, Pose};
 use crate::robot::{Robot, NJ};
 
 /// J(θ): twist [ω; v] of F_7 (base frame) = J θ̇.
 pub fn jacobian(robot: &Robot, q: &Vector6<f64>) -> Matrix6<f64> {
-    let f = frames(robot, q);
+    jacobian_from_frames(&frames(robot, q))
+}
+
+/// J from the frames F_1 … F_7 of [`frames`].
+pub fn jacobian_from_frames(f: &[Pose; NJ + 1]) -> Matrix6<f64> {
     let p7 = f[NJ].translation.vector;
     let mut j = Matrix6::zeros();
     for i in 0..NJ {
@@ -29,7 +33,11 @@ pub fn jacobian(robot: &Robot, q: &Vector6<f64>) -> Matrix6<f64> {
 /// ω̇_i = ω̇_{i−1} + ω_{i−1} × θ̇_i e_i, and the origins O_{i+1} = O_i + r_i
 /// accelerate as a_{i+1} = a_i + ω̇_i × r_i + ω_i × (ω_i × r_i).
 pub fn jacobian_dot_qdot(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>) -> Vector6<f64> {
-    let f = frames(robot, q);
+    jacobian_dot_qdot_from_frames(&frames(robot, q), qd)
+}
+
+/// J̇θ̇ from the frames F_1 … F_7 of [`frames`].
+pub fn jacobian_dot_qdot_from_frames(f: &[Pose; NJ + 1], qd: &Vector6<f64>) -> Vector6<f64> {
     let (mut w, mut wd, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     for i in 0..NJ {
         let e = f[i].rotation.matrix().column(2).into_owned();

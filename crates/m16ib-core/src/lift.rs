@@ -1,6 +1,7 @@
 //! The report's whole job (Annex `Tp3.m`): sample the path, solve each
-//! point's IK warm-started from the previous one, get the joint rates, run
-//! the Newton–Euler recursions.
+//! point's IK warm-started from the previous one (with exact rates, from its
+//! second-order Taylor prediction), get the joint rates, run the Newton–Euler
+//! recursions.
 
 use nalgebra::Vector6;
 
@@ -64,36 +65,43 @@ pub fn lift(robot: &Robot, spec: &LiftSpec) -> Result<Trajectory> {
     let mut traj = Trajectory { dt: path.dt, ..Default::default() };
     traj.t.reserve(n);
     traj.q.reserve(n);
-    let mut q = spec.q0;
-    let mut samples = Vec::with_capacity(n);
+    let exact = spec.rates == RateMethod::Exact;
+    if exact {
+        traj.qd.reserve(n);
+        traj.qdd.reserve(n);
+    }
+    let mut guess = spec.q0;
     for k in 0..n {
         let s = path.sample(path.time(k));
-        let sol = ik(robot, &s.pose, &q, &spec.ik).map_err(|e| at(k, e))?;
-        q = sol.q;
+        let sol = ik(robot, &s.pose, &guess, &spec.ik).map_err(|e| at(k, e))?;
+        let q = sol.q;
+        guess = q;
+        if exact {
+            let (qd, qdd) = exact_rates(robot, &q, &s.xd, &s.xdd).map_err(|e| at(k, e))?;
+            // Warm start of the next point from its Taylor prediction (error ≈ θ⃛ dt³/6).
+            guess += (qd + qdd * (0.5 * path.dt)) * path.dt;
+            traj.qd.push(qd);
+            traj.qdd.push(qdd);
+        }
         traj.t.push(s.t);
         traj.q.push(q);
         traj.ik_iterations.push(sol.iterations);
-        samples.push(s);
     }
-
-    match spec.rates {
-        RateMethod::Exact => {
-            for (k, s) in samples.iter().enumerate() {
-                let (qd, qdd) = exact_rates(robot, &traj.q[k], &s.xd, &s.xdd).map_err(|e| at(k, e))?;
-                traj.qd.push(qd);
-                traj.qdd.push(qdd);
-            }
-            check_continuity(&traj).map_err(|(k, e)| at(k, e))?;
-        }
-        method => (traj.qd, traj.qdd) = finite_difference_rates(&traj.q, path.dt, method),
+    if exact {
+        check_continuity(&traj).map_err(|(k, e)| at(k, e))?;
+    } else {
+        (traj.qd, traj.qdd) = finite_difference_rates(&traj.q, path.dt, spec.rates);
     }
 
     traj.tau.reserve(n);
     for k in 0..n {
-        let d = inverse_dynamics(robot, &traj.q[k], &traj.qd[k], &traj.qdd[k]);
-        traj.tau.push(d.tau);
+        let (q, qd, qdd) = (&traj.q[k], &traj.qd[k], &traj.qdd[k]);
         if spec.keep_members {
+            let d = inverse_dynamics(robot, q, qd, qdd);
+            traj.tau.push(d.tau);
             traj.members.push(d.members);
+        } else {
+            traj.tau.push(robot.rnea(q, qd, qdd));
         }
     }
     Ok(traj)

@@ -12,7 +12,8 @@
 use nalgebra::{Matrix6, Vector6};
 
 use crate::error::{Error, Result};
-use crate::jacobian::{jacobian, jacobian_dot_qdot};
+use crate::fk::frames;
+use crate::jacobian::{jacobian_dot_qdot_from_frames, jacobian_from_frames};
 use crate::robot::Robot;
 
 /// Smallest reciprocal condition number σ_min/σ_max of J accepted for inversion.
@@ -30,14 +31,30 @@ pub enum RateMethod {
     FiniteDifferenceFiltered,
 }
 
-/// Solves J x = b, refusing a (numerically) singular J.
-pub fn solve_jacobian(j: &Matrix6<f64>, b: &Vector6<f64>) -> Result<Vector6<f64>> {
-    let sv = j.singular_values();
-    let rcond = sv.min() / sv.max();
-    if !(rcond >= MIN_RCOND) {
-        return Err(Error::Singular { rcond });
+/// J, LU-factorised once for several right-hand sides; refuses a
+/// (numerically) singular J.
+pub struct JacobianSolver {
+    lu: nalgebra::LU<f64, nalgebra::U6, nalgebra::U6>,
+}
+
+impl JacobianSolver {
+    /// Factorises J. The conditioning is estimated from the pivots of the LU
+    /// factorisation with partial pivoting, min |u_ii| / max |u_ii|, which is
+    /// at most a small multiple of σ_min/σ_max away for these 6×6 matrices.
+    pub fn new(j: &Matrix6<f64>) -> Result<Self> {
+        let lu = j.lu();
+        let d = lu.u().diagonal().map(f64::abs);
+        let rcond = d.min() / d.max();
+        if !(rcond >= MIN_RCOND) {
+            return Err(Error::Singular { rcond: if rcond.is_nan() { 0.0 } else { rcond } });
+        }
+        Ok(JacobianSolver { lu })
     }
-    j.lu().solve(b).ok_or(Error::Singular { rcond: 0.0 })
+
+    /// J⁻¹ b.
+    pub fn solve(&self, b: &Vector6<f64>) -> Result<Vector6<f64>> {
+        self.lu.solve(b).filter(|x| x.iter().all(|v| v.is_finite())).ok_or(Error::Singular { rcond: 0.0 })
+    }
 }
 
 /// Exact (θ̇, θ̈) at θ for the task twist ẋ and its rate ẍ (rows ω then v, base frame).
@@ -47,9 +64,10 @@ pub fn exact_rates(
     xd: &Vector6<f64>,
     xdd: &Vector6<f64>,
 ) -> Result<(Vector6<f64>, Vector6<f64>)> {
-    let j = jacobian(robot, q);
-    let qd = solve_jacobian(&j, xd)?;
-    let qdd = solve_jacobian(&j, &(xdd - jacobian_dot_qdot(robot, q, &qd)))?;
+    let f = frames(robot, q);
+    let j = JacobianSolver::new(&jacobian_from_frames(&f))?;
+    let qd = j.solve(xd)?;
+    let qdd = j.solve(&(xdd - jacobian_dot_qdot_from_frames(&f, &qd)))?;
     Ok((qd, qdd))
 }
 
