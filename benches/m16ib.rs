@@ -23,6 +23,19 @@ fn benches(c: &mut Criterion) {
     c.bench_function("inverse_dynamics (every member's state)", |b| {
         b.iter(|| robot.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd)))
     });
+    // 100 000 states in one call, one core and both; criterion's throughput gives states per second.
+    let n = 100_000;
+    let states: Vec<f64> = (0..6 * n).map(|i| ((i * 7919) % 1000) as f64 * 1e-3 - 0.5).collect();
+    let mut tau = vec![0.0; 6 * n];
+    let mut group = c.benchmark_group("rnea_batch (100k states)");
+    group.throughput(criterion::Throughput::Elements(n as u64));
+    for threads in [1, 2] {
+        group.bench_function(format!("{threads} thread(s)"), |b| {
+            b.iter(|| m16ib_core::batch::rnea_batch(&robot, &states, &states, &states, &mut tau, threads).unwrap())
+        });
+    }
+    group.finish();
+
     c.bench_function("fk", |b| b.iter(|| robot.fk(black_box(&q))));
     c.bench_function("jacobian", |b| b.iter(|| robot.jacobian(black_box(&q))));
 

@@ -46,3 +46,56 @@ fn fast_rnea_equals_the_report_recursion() {
         }
     }
 }
+
+#[test]
+fn fk_frames_equal_the_product_of_dh_transforms() {
+    use m16ib_core::fk::{frames, pose, Pose};
+    let robot = Robot::m16ib(2.0);
+    let mut rng = Rng(22);
+    for _ in 0..500 {
+        let q = rng.vector6(7.0);
+        let mut f = Pose::identity();
+        let fast = frames(&robot, &q);
+        for i in 0..6 {
+            let (qi, ai) = robot.dh()[i].transform(q[i]);
+            f *= pose(qi, ai);
+            let d = fast[i + 1].to_homogeneous() - f.to_homogeneous();
+            assert!(d.amax() < 1e-14, "frame {}: {}", i + 2, d.amax());
+        }
+    }
+}
+
+#[test]
+fn batch_rnea_equals_one_state_at_a_time() {
+    use m16ib_core::batch::{rnea_batch, PARALLEL_THRESHOLD};
+    let robot = Robot::m16ib(2.0);
+    let mut rng = Rng(23);
+    for n in [0, 1, 7, PARALLEL_THRESHOLD + 13] {
+        let mut draw = |a: f64| (0..6 * n).map(|_| rng.range(-a, a)).collect::<Vec<f64>>();
+        let (q, qd, qdd) = (draw(3.0), draw(2.0), draw(5.0));
+        for threads in [1, 2, 0] {
+            let mut tau = vec![f64::NAN; 6 * n];
+            rnea_batch(&robot, &q, &qd, &qdd, &mut tau, threads).unwrap();
+            for k in 0..n {
+                let row = |x: &[f64]| Vector6::from_column_slice(&x[6 * k..6 * k + 6]);
+                assert_eq!(row(&tau), robot.rnea(&row(&q), &row(&qd), &row(&qdd)), "state {k} of {n}");
+            }
+        }
+    }
+}
+
+#[test]
+fn batch_rnea_names_a_mismatched_argument() {
+    use m16ib_core::{batch::rnea_batch, Error};
+    let robot = Robot::m16ib(2.0);
+    let (q, short) = (vec![0.0; 12], vec![0.0; 6]);
+    let mut tau = vec![0.0; 12];
+    let name = |r: Result<(), Error>| match r {
+        Err(Error::InvalidParameter { name, .. }) => name,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(name(rnea_batch(&robot, &q[..7], &q[..7], &q[..7], &mut tau[..7], 1)), "q");
+    assert_eq!(name(rnea_batch(&robot, &q, &short, &q, &mut tau, 1)), "qd");
+    assert_eq!(name(rnea_batch(&robot, &q, &q, &short, &mut tau, 1)), "qdd");
+    assert_eq!(name(rnea_batch(&robot, &q, &q, &q, &mut tau[..6], 1)), "tau");
+}

@@ -20,6 +20,7 @@
 //! | [`rnea_fast`] | the same recursion specialised for speed (behind `Robot::rnea`) |
 //! | [`trig`] | sin and cos together, fast |
 //! | [`lift`] | the whole job: path → IK → rates → torques |
+//! | [`batch`] | RNEA over many states, on every core |
 //! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
 //! | [`trj`], [`csv`], [`output`] | the report's `.trj` file, the CSV, all-or-nothing writes |
 //! | [`error`] | the one error type |
@@ -29,6 +30,7 @@
 //! ω then v in the base frame; torques are those the motors apply, positive
 //! about each joint's z axis; gravity is 9.81 m/s² along −z of the base.
 
+pub mod batch;
 pub mod csv;
 pub mod dh;
 pub mod error;
