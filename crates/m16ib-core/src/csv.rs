@@ -2,10 +2,26 @@
 //! shortest decimal that reads back to the same f64 (full precision).
 //!
 //! Header: `t,q1..q6,qd1..qd6,qdd1..qdd6,tau1..tau6`.
+//!
+//! [`parse_csv`] reads such a file back strictly: the header must be that
+//! line or a prefix of it ending after q6, qd6 or qdd6 (so `t,q1..q6` alone is
+//! a trajectory without rates); every row holds as many finite numbers as the
+//! header has columns (spaces around a field and trailing whitespace are
+//! allowed); t must be sampled uniformly, t_k = t_0 + k·dt within
+//! [`TIME_TOLERANCE`]·dt, with dt = (t_{N−1} − t_0)/(N − 1) > 0.
 
 use std::fmt::Write as _;
+use std::path::Path;
 
+use nalgebra::Vector6;
+
+use crate::error::{Error, Result};
+use crate::input::{content_lines, finite, read_text};
+use crate::path::MAX_POINTS;
 use crate::trajectory::Trajectory;
+
+/// Largest deviation of a sample time from the uniform grid, as a fraction of dt.
+pub const TIME_TOLERANCE: f64 = 1e-6;
 
 /// The CSV header line (without newline).
 pub fn header() -> String {
@@ -43,4 +59,98 @@ pub fn to_csv_string(traj: &Trajectory) -> String {
         s.push('\n');
     }
     s
+}
+
+/// Reads CSV text strictly (see the module header) into a [`Trajectory`]
+/// holding t, dt, q and, when the header has them, qd, qdd and τ (the
+/// vectors of absent columns are empty). Errors are [`Error::Parse`] with
+/// the 1-based line number.
+pub fn parse_csv(text: &str) -> Result<Trajectory> {
+    let full = header();
+    let names: Vec<&str> = full.split(',').collect();
+    let mut lines = content_lines(text);
+    let Some((_, head)) = lines.next() else {
+        return Err(Error::parse(
+            1,
+            format!("empty file: expected the header `{full}` (or its first 7, 13 or 19 columns)"),
+        ));
+    };
+    let cols: Vec<&str> = head.split(',').map(str::trim).collect();
+    for (c, (got, want)) in cols.iter().zip(&names).enumerate() {
+        if got != want {
+            return Err(Error::parse(
+                1,
+                format!("column {} is `{got}`, expected `{want}` (the header is `{full}`)", c + 1),
+            ));
+        }
+    }
+    let width = cols.len();
+    if ![7, 13, 19, 25].contains(&width) {
+        return Err(Error::parse(
+            1,
+            format!("the header has {width} columns; expected 7 (t, q), 13 (+ qd), 19 (+ qdd) or 25 (+ tau): `{full}`"),
+        ));
+    }
+
+    let mut traj = Trajectory::default();
+    let mut lines_of_rows = Vec::new();
+    for (line, l) in lines {
+        let err = |r: String| Error::parse(line, r);
+        if traj.len() == MAX_POINTS {
+            return Err(err(format!("more than {MAX_POINTS} rows")));
+        }
+        let fields: Vec<&str> = l.split(',').map(str::trim).collect();
+        if fields.len() != width {
+            return Err(err(format!(
+                "expected {width} comma-separated numbers as in the header, found {}",
+                fields.len()
+            )));
+        }
+        let mut row = [0.0; 25];
+        for (c, f) in fields.iter().enumerate() {
+            row[c] = finite(f, || format!("column {} ({})", c + 1, names[c])).map_err(err)?;
+        }
+        let block = |b: usize| Vector6::from_column_slice(&row[1 + 6 * b..7 + 6 * b]);
+        traj.t.push(row[0]);
+        traj.q.push(block(0));
+        for (b, v) in [&mut traj.qd, &mut traj.qdd, &mut traj.tau].into_iter().enumerate() {
+            if width >= 13 + 6 * b {
+                v.push(block(b + 1));
+            }
+        }
+        lines_of_rows.push(line);
+    }
+
+    let n = traj.len();
+    let (Some(&t0), Some(&tn)) = (traj.t.first(), traj.t.last()) else {
+        return Err(Error::parse(2, "no rows after the header"));
+    };
+    if n < 2 {
+        return Err(Error::parse(2, "a single row: at least 2 are needed to define the sample period dt"));
+    }
+    traj.dt = (tn - t0) / (n - 1) as f64;
+    if !(traj.dt > 0.0) {
+        return Err(Error::parse(
+            lines_of_rows[n - 1],
+            format!("t must increase: the last row has t = {tn} s, the first {t0} s"),
+        ));
+    }
+    for (k, (&t, &line)) in traj.t.iter().zip(&lines_of_rows).enumerate() {
+        let grid = t0 + k as f64 * traj.dt;
+        if (t - grid).abs() > TIME_TOLERANCE * traj.dt {
+            return Err(Error::parse(
+                line,
+                format!(
+                    "t = {t} s is off the uniform grid t0 + k·dt = {grid} s (k = {k}, dt = {} s from the first and last rows)",
+                    traj.dt
+                ),
+            ));
+        }
+    }
+    Ok(traj)
+}
+
+/// Reads the CSV file at `path` (at most 1 GiB) with [`parse_csv`].
+pub fn read_csv(path: &Path) -> Result<Trajectory> {
+    parse_csv(&read_text(path)?).map_err(|e| e.in_file(path))
 }

@@ -54,12 +54,31 @@ pub enum Error {
     /// says which ("write", "create the folder", …).
     #[error("cannot {action} {}: {source}", path.display())]
     Io { action: &'static str, path: PathBuf, source: std::io::Error },
+
+    /// The content of an input file (a `.trj`, a CSV, a limits file) is
+    /// malformed at line `line` (1-based). `path` is `None` when text was
+    /// parsed without a file. Displayed as `FILE:LINE: reason`.
+    #[error("{}:{line}: {reason}", path.as_deref().map_or("<input>".into(), |p| p.display().to_string()))]
+    Parse { path: Option<PathBuf>, line: usize, reason: String },
 }
 
 impl Error {
     /// Shorthand for [`Error::InvalidParameter`].
     pub fn invalid(name: &'static str, value: impl ToString, reason: impl Into<String>) -> Self {
         Error::InvalidParameter { name, value: value.to_string(), reason: reason.into() }
+    }
+
+    /// Shorthand for [`Error::Parse`] without a file name (see [`Error::in_file`]).
+    pub fn parse(line: usize, reason: impl Into<String>) -> Self {
+        Error::Parse { path: None, line, reason: reason.into() }
+    }
+
+    /// Names the file of an [`Error::Parse`] that has none; other errors pass unchanged.
+    pub fn in_file(self, file: &std::path::Path) -> Self {
+        match self {
+            Error::Parse { path: None, line, reason } => Error::Parse { path: Some(file.to_path_buf()), line, reason },
+            other => other,
+        }
     }
 
     /// The innermost error (through [`Error::PathPoint`] wrappers).

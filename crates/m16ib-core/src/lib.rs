@@ -19,7 +19,8 @@
 //! | [`rnea`] | the outward (eqs. 2–10) and inward (eqs. 11–17) recursions |
 //! | [`lift`] | the whole job: path → IK → rates → torques |
 //! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
-//! | [`trj`], [`csv`], [`output`] | the report's `.trj` file, the CSV, all-or-nothing writes |
+//! | [`trj`], [`csv`] | the report's `.trj` file and the CSV: writers and strict readers |
+//! | [`input`], [`output`] | bounded reads, all-or-nothing writes |
 //! | [`error`] | the one error type |
 //!
 //! Conventions: SI units and radians; frames as in the report (F_i carries
@@ -32,6 +33,7 @@ pub mod dh;
 pub mod error;
 pub mod fk;
 pub mod ik;
+pub mod input;
 pub mod jacobian;
 pub mod lift;
 pub mod output;
