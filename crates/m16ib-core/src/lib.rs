@@ -16,8 +16,10 @@
 //! | [`ik`] | the projected resolved-motion-rate reach loop |
 //! | [`path`] | the report's straight-line path and its s(t) profile |
 //! | [`rates`] | exact and finite-difference joint rates |
+//! | [`differentiate`] | second-order θ̇, θ̈ from samples, ends included |
 //! | [`rnea`] | the outward (eqs. 2–10) and inward (eqs. 11–17) recursions |
 //! | [`lift`] | the whole job: path → IK → rates → torques |
+//! | [`dynamics`] | any trajectory: file → rates from samples → torques |
 //! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
 //! | [`trj`], [`csv`] | the report's `.trj` file and the CSV: writers and strict readers |
 //! | [`input`], [`output`] | bounded reads, all-or-nothing writes |
@@ -30,6 +32,8 @@
 
 pub mod csv;
 pub mod dh;
+pub mod differentiate;
+pub mod dynamics;
 pub mod error;
 pub mod fk;
 pub mod ik;
