@@ -20,6 +20,7 @@
 //! | [`rnea`] | the outward (eqs. 2–10) and inward (eqs. 11–17) recursions |
 //! | [`lift`] | the whole job: path → IK → rates → torques |
 //! | [`dynamics`] | any trajectory: file → rates from samples → torques |
+//! | [`limits`] | joint, speed, acceleration and torque limits; the verdict |
 //! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
 //! | [`trj`], [`csv`] | the report's `.trj` file and the CSV: writers and strict readers |
 //! | [`input`], [`output`] | bounded reads, all-or-nothing writes |
@@ -40,6 +41,7 @@ pub mod ik;
 pub mod input;
 pub mod jacobian;
 pub mod lift;
+pub mod limits;
 pub mod output;
 pub mod path;
 pub mod rates;

@@ -1,9 +1,10 @@
 //! What a user reads at a glance: per joint the peak |τ| and when, the peak
 //! |θ̇| against the joint's speed limit, and the smallest margin to the joint
-//! range along the trajectory.
+//! range along the trajectory. A missing limit counts as infinite.
 
 use std::fmt;
 
+use crate::limits::Limits;
 use crate::robot::{Robot, NJ};
 use crate::trajectory::Trajectory;
 
@@ -23,7 +24,7 @@ pub struct JointSummary {
     pub torque: Peak,
     /// Largest |θ̇_i| (rad/s).
     pub speed: Peak,
-    /// The joint's speed limit (rad/s).
+    /// The joint's speed limit (rad/s; ∞ when there is none).
     pub speed_limit: f64,
     /// Smallest distance to either end of the joint range (rad); negative when outside.
     pub range_margin: Peak,
@@ -54,17 +55,26 @@ fn peak(traj: &Trajectory, f: impl Fn(usize) -> f64, larger: impl Fn(f64, f64) -
 impl Summary {
     /// Summarises `traj` (which must not be empty) against `robot`'s limits.
     pub fn new(robot: &Robot, traj: &Trajectory) -> Summary {
-        let joints = std::array::from_fn(|i| JointSummary {
-            torque: peak(traj, |k| traj.tau[k][i].abs(), |a, b| a > b),
-            speed: peak(traj, |k| traj.qd[k][i].abs(), |a, b| a > b),
-            speed_limit: robot.qd_max[i],
-            range_margin: peak(
-                traj,
-                |k| (traj.q[k][i] - robot.q_min[i]).min(robot.q_max[i] - traj.q[k][i]),
-                |a, b| a < b,
-            ),
+        Self::with_limits(&Limits::from_robot(robot), traj)
+    }
+
+    /// Summarises `traj` (which must not be empty) against `limits`.
+    pub fn with_limits(limits: &Limits, traj: &Trajectory) -> Summary {
+        let inf = f64::INFINITY;
+        let joints = std::array::from_fn(|i| {
+            let (lo, hi) = (limits.q_min[i].unwrap_or(-inf), limits.q_max[i].unwrap_or(inf));
+            JointSummary {
+                torque: peak(traj, |k| traj.tau[k][i].abs(), |a, b| a > b),
+                speed: peak(traj, |k| traj.qd[k][i].abs(), |a, b| a > b),
+                speed_limit: limits.qd_max[i].unwrap_or(inf),
+                range_margin: peak(traj, |k| (traj.q[k][i] - lo).min(hi - traj.q[k][i]), |a, b| a < b),
+            }
         });
-        Summary { points: traj.len(), duration: traj.t.last().copied().unwrap_or(0.0), joints }
+        let duration = match (traj.t.first(), traj.t.last()) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        };
+        Summary { points: traj.len(), duration, joints }
     }
 
     /// True when every speed is within its limit and every angle within its range.
