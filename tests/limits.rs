@@ -126,8 +126,9 @@ fn the_verdict_lists_the_worst_sample_of_every_exceeded_limit() {
     ];
     // Joint 6's torque touches ±100 N·m but never exceeds it: no violation.
     assert_eq!(v, expect);
-    let text = v[2].to_string();
-    assert!(text.contains("joint 2 speed") && text.contains("-171.8873 °/s") && text.contains("2 samples"), "{text}");
+    // −3 rad/s = −171.8873 °/s, −2 rad/s = −114.5916 °/s.
+    assert_eq!(v[2].to_string(), "joint 2 speed: -171.8873 °/s at t = 0.5 s, limit -114.5916 °/s (2 samples beyond)");
+    assert_eq!(v[0].to_string(), "joint 1 angle: -63.0254 ° at t = 1.5 s, limit -57.2958 ° (1 sample beyond)");
 }
 
 #[test]

@@ -129,7 +129,7 @@ pub fn parse_csv(text: &str) -> Result<Trajectory> {
         return Err(Error::parse(2, "a single row: at least 2 are needed to define the sample period dt"));
     }
     traj.dt = (tn - t0) / (n - 1) as f64;
-    if !(traj.dt > 0.0) {
+    if traj.dt <= 0.0 {
         return Err(Error::parse(
             lines_of_rows[n - 1],
             format!("t must increase: the last row has t = {tn} s, the first {t0} s"),

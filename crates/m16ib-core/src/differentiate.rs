@@ -23,6 +23,9 @@ use nalgebra::Vector6;
 
 use crate::error::{Error, Result};
 
+/// θ̇_k and θ̈_k of every sample.
+pub type SampledRates = (Vec<Vector6<f64>>, Vec<Vector6<f64>>);
+
 /// Fewest samples [`central_difference_rates`] accepts.
 pub const MIN_SAMPLES: usize = 4;
 
@@ -36,7 +39,7 @@ pub const MIN_SAMPLES: usize = 4;
 /// let (qd, qdd) = m16ib_core::differentiate::central_difference_rates(&q, h).unwrap();
 /// assert!((qd[4][0] - 0.8).abs() < 1e-12 && (qdd[0][0] - 2.0).abs() < 1e-10);
 /// ```
-pub fn central_difference_rates(q: &[Vector6<f64>], dt: f64) -> Result<(Vec<Vector6<f64>>, Vec<Vector6<f64>>)> {
+pub fn central_difference_rates(q: &[Vector6<f64>], dt: f64) -> Result<SampledRates> {
     let n = q.len();
     if n < MIN_SAMPLES {
         return Err(Error::invalid(

@@ -141,8 +141,8 @@ impl fmt::Display for Violation {
             self.joint,
             self.quantity.name(),
             self.peak * k,
-            self.limit * k,
             self.t,
+            self.limit * k,
             self.samples,
             if self.samples == 1 { "" } else { "s" }
         )
