@@ -16,6 +16,53 @@ pub struct Cli {
 pub enum Command {
     /// Lift a payload along a straight line (the report's task) and compute the joint torques.
     Lift(LiftArgs),
+    /// Compute the joint torques of a trajectory file (.trj, or the CSV `lift` writes) and check its limits.
+    Dynamics(DynamicsArgs),
+}
+
+/// `--limits` and `--strict`, shared by `lift` and `dynamics`.
+#[derive(Debug, Args)]
+pub struct LimitsArgs {
+    /// JSON file of joint limits (keys angle_min_deg, angle_max_deg, speed_deg_s,
+    /// acceleration_deg_s2, torque_nm; six values or null each) overriding the defaults
+    /// (the report's joint ranges, the FANUC joint speeds).
+    #[arg(long, value_name = "FILE")]
+    pub limits: Option<PathBuf>,
+    /// Exit with code 3 when a limit is exceeded (the outputs are still written).
+    #[arg(long)]
+    pub strict: bool,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct DynamicsArgs {
+    /// The trajectory: a .trj file (the report's format), or a .csv as `lift` writes it.
+    #[arg(long, value_name = "FILE")]
+    pub trj: PathBuf,
+    /// Payload mass (kg), a point mass at the flange.
+    #[arg(long, value_name = "KG", default_value_t = 2.0, value_parser = finite_f64)]
+    pub mass: f64,
+    /// How joint rates and accelerations are obtained from the samples.
+    #[arg(long, value_enum, default_value_t = SampleRatesArg::Central)]
+    pub rates: SampleRatesArg,
+    /// Output folder (created if needed); receives <file stem>.csv.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub limits: LimitsArgs,
+}
+
+/// `dynamics --rates` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SampleRatesArg {
+    /// Second-order central differences, second-order one-sided at both ends.
+    Central,
+    /// Backward differences (the report's Annex), first order.
+    Backward,
+    /// Backward differences and a 4-tap moving average (as the report plots them).
+    BackwardFiltered,
+    /// The qd and qdd columns of the input CSV.
+    File,
 }
 
 #[derive(Debug, Args)]
@@ -45,6 +92,8 @@ pub struct LiftArgs {
     /// Output folder (created if needed).
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub limits: LimitsArgs,
 }
 
 /// `--rates` choices.

@@ -15,6 +15,7 @@ use clap::ValueEnum;
 
 use crate::args::{LiftArgs, Rates};
 use crate::outdir::OutDir;
+use crate::verdict;
 
 /// The FANUC M-16iB/20's rated payload (kg).
 const RATED_PAYLOAD: f64 = 20.0;
@@ -22,6 +23,7 @@ const RATED_PAYLOAD: f64 = 20.0;
 pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let robot = Robot::m16ib_with_payload(Payload::point(a.mass)?);
+    let limits = verdict::load(&a.limits, &robot)?;
     let direction = Vector3::from(a.direction);
     let norm = direction.norm();
     if norm == 0.0 {
@@ -58,7 +60,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     })();
     let written = written.inspect_err(|_| out.remove_created())?;
 
-    let summary = Summary::new(&robot, &traj);
+    let summary = Summary::with_limits(&limits, &traj);
     let d = spec.path.direction;
     println!(
         "m16ib lift: {} kg, {} m along ({:.3}, {:.3}, {:.3}) from ({}, {}, {}) m in {} s, dt {} s, {} rates",
@@ -75,11 +77,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
     );
     print!("{summary}");
-    for (i, j) in summary.joints.iter().enumerate() {
-        if j.speed.value > j.speed_limit {
-            println!("warning: joint {} exceeds its speed limit at t = {} s", i + 1, j.speed.t);
-        }
-    }
+    let code = verdict::report(&a.limits, &limits, &traj);
     if a.mass > RATED_PAYLOAD {
         println!("warning: {} kg is above the M-16iB/20's rated payload of {RATED_PAYLOAD} kg", a.mass);
     }
@@ -89,5 +87,5 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         println!("wrote {}", p.display());
     }
     println!("took {:.2} ms ({:.2} ms computing)", started.elapsed().as_secs_f64() * 1e3, computed.as_secs_f64() * 1e3);
-    Ok(ExitCode::SUCCESS)
+    Ok(code)
 }

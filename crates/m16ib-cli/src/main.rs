@@ -2,8 +2,10 @@
 //! motor must deliver to follow it.
 
 mod args;
+mod dynamics_cmd;
 mod lift_cmd;
 mod outdir;
+mod verdict;
 
 use std::process::ExitCode;
 
@@ -13,6 +15,7 @@ fn main() -> ExitCode {
     let cli = args::Cli::parse();
     let result = match cli.command {
         args::Command::Lift(a) => lift_cmd::run(&a),
+        args::Command::Dynamics(a) => dynamics_cmd::run(&a),
     };
     match result {
         Ok(code) => code,
@@ -31,7 +34,8 @@ fn describe(e: &m16ib_core::Error) -> String {
     }
 }
 
-/// 2 for bad arguments (as clap's usage errors), 1 for everything else.
+/// 2 for bad arguments (as clap's usage errors), 1 for everything else
+/// (3, a limit exceeded under `--strict`, is a successful run's code: [`verdict`]).
 fn exit_code(e: &m16ib_core::Error) -> u8 {
     match e {
         m16ib_core::Error::InvalidParameter { .. } => 2,

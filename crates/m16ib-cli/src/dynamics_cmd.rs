@@ -1,0 +1,77 @@
+//! `m16ib dynamics`: the joint torques of a trajectory file and its limits verdict.
+
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use m16ib_core::dynamics::{dynamics, read_trajectory, SampleRates};
+use m16ib_core::output::Staged;
+use m16ib_core::summary::Summary;
+use m16ib_core::{csv, Error, Payload, Result, Robot};
+
+use clap::ValueEnum;
+
+use crate::args::{DynamicsArgs, SampleRatesArg};
+use crate::outdir::OutDir;
+use crate::verdict;
+
+pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
+    let started = Instant::now();
+    let robot = Robot::m16ib_with_payload(Payload::point(a.mass)?);
+    let limits = verdict::load(&a.limits, &robot)?;
+    let stem = a
+        .trj
+        .file_stem()
+        .filter(|s| !s.is_empty())
+        .ok_or_else(|| Error::invalid("trj", a.trj.display(), "has no file name to name the output after"))?;
+    let target_name = Path::new(stem).with_extension("csv");
+    refuse_overwriting_input(&a.trj, &a.out.join(&target_name))?;
+    let rates = match a.rates {
+        SampleRatesArg::Central => SampleRates::Central,
+        SampleRatesArg::Backward => SampleRates::Backward,
+        SampleRatesArg::BackwardFiltered => SampleRates::BackwardFiltered,
+        SampleRatesArg::File => SampleRates::Given,
+    };
+    let input = read_trajectory(&a.trj)?;
+    let traj = dynamics(&robot, &input, rates)?;
+    let computed = started.elapsed();
+
+    let csv_text = csv::to_csv_string(&traj);
+    let out = OutDir::create(&a.out)?;
+    let written = (|| {
+        let mut staged = Staged::new();
+        staged.add(out.path.join(&target_name), csv_text.as_bytes())?;
+        staged.commit()
+    })();
+    let written = written.inspect_err(|_| out.remove_created())?;
+
+    println!(
+        "m16ib dynamics: {}, {} kg, dt {} s, {} rates",
+        a.trj.display(),
+        a.mass,
+        traj.dt,
+        a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+    );
+    print!("{}", Summary::with_limits(&limits, &traj));
+    let code = verdict::report(&a.limits, &limits, &traj);
+    for p in &written {
+        println!("wrote {}", p.display());
+    }
+    println!("took {:.2} ms ({:.2} ms computing)", started.elapsed().as_secs_f64() * 1e3, computed.as_secs_f64() * 1e3);
+    Ok(code)
+}
+
+/// Refuses an output that would replace the input file (`dynamics --trj out/lift.csv` into `out`).
+fn refuse_overwriting_input(input: &Path, target: &Path) -> Result<()> {
+    let (Ok(i), Ok(t)) = (input.canonicalize(), target.canonicalize()) else {
+        return Ok(()); // the target does not exist yet (or the input is missing: reading reports it)
+    };
+    if i == t {
+        return Err(Error::invalid(
+            "out",
+            target.parent().map(|p| p.display().to_string()).unwrap_or_default(),
+            format!("writing {} there would overwrite the input; choose another --out", t.display()),
+        ));
+    }
+    Ok(())
+}
