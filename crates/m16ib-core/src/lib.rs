@@ -16,13 +16,17 @@
 //! | [`ik`] | the projected resolved-motion-rate reach loop |
 //! | [`path`] | the report's straight-line path and its s(t) profile |
 //! | [`rates`] | exact and finite-difference joint rates |
+//! | [`differentiate`] | second-order θ̇, θ̈ from samples, ends included |
 //! | [`rnea`] | the outward (eqs. 2–10) and inward (eqs. 11–17) recursions |
 //! | [`rnea_fast`] | the same recursion specialised for speed (behind `Robot::rnea`) |
 //! | [`trig`] | sin and cos together, fast |
 //! | [`lift`] | the whole job: path → IK → rates → torques |
+//! | [`dynamics`] | any trajectory: file → rates from samples → torques |
+//! | [`limits`] | joint, speed, acceleration and torque limits; the verdict |
 //! | [`batch`] | RNEA over many states, on every core |
 //! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
-//! | [`trj`], [`csv`], [`output`] | the report's `.trj` file, the CSV, all-or-nothing writes |
+//! | [`trj`], [`csv`] | the report's `.trj` file and the CSV: writers and strict readers |
+//! | [`input`], [`output`] | bounded reads, all-or-nothing writes |
 //! | [`error`] | the one error type |
 //!
 //! Conventions: SI units and radians; frames as in the report (F_i carries
@@ -33,11 +37,15 @@
 pub mod batch;
 pub mod csv;
 pub mod dh;
+pub mod differentiate;
+pub mod dynamics;
 pub mod error;
 pub mod fk;
 pub mod ik;
+pub mod input;
 pub mod jacobian;
 pub mod lift;
+pub mod limits;
 pub mod output;
 pub mod path;
 pub mod rates;
