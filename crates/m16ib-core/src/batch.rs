@@ -1,11 +1,15 @@
 //! Inverse dynamics of many states in one call: flat row-major N×6 slices
 //! (the layout of a C-contiguous numpy array), split into contiguous chunks
 //! across the machine's cores with scoped threads (no allocation, no thread
-//! pool kept alive).
+//! pool kept alive). Within a chunk, [`LANES`] states at a time are
+//! transposed into structure-of-arrays form and run through the recursion
+//! side by side in SIMD registers ([`Lanes`]), with AVX2 where the processor
+//! has it; the results are bit for bit those of [`Robot::rnea`].
 
 use nalgebra::Vector6;
 
 use crate::error::{Error, Result};
+use crate::rnea_fast::Lanes;
 use crate::robot::{Robot, NJ};
 
 /// Below this many states one thread does all the work (a thread costs tens of µs).
@@ -54,10 +58,51 @@ pub fn rnea_batch(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [
     Ok(())
 }
 
+/// States per SIMD block.
+pub const LANES: usize = 4;
+
 fn serial(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+    let blocks = q.len() / (NJ * LANES);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2, checked just above.
+            unsafe { blocks_avx2(robot, q, qd, qdd, tau, blocks) };
+        } else {
+            blocks_simd(robot, q, qd, qdd, tau, blocks);
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    blocks_simd(robot, q, qd, qdd, tau, blocks);
+
     let row = |x: &[f64], k: usize| Vector6::from_column_slice(&x[k * NJ..(k + 1) * NJ]);
-    for k in 0..q.len() / NJ {
+    for k in blocks * LANES..q.len() / NJ {
         let t = robot.rnea(&row(q, k), &row(qd, k), &row(qdd, k));
         tau[k * NJ..(k + 1) * NJ].copy_from_slice(t.as_slice());
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn blocks_avx2(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64], blocks: usize) {
+    blocks_simd(robot, q, qd, qdd, tau, blocks)
+}
+
+/// The first `blocks` × [`LANES`] states, a block at a time.
+#[inline(always)]
+fn blocks_simd(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64], blocks: usize) {
+    const B: usize = NJ * LANES;
+    // Joint j of the block's state l sits at x[l·6 + j].
+    let soa =
+        |x: &[f64]| -> [Lanes<LANES>; NJ] { std::array::from_fn(|j| Lanes(std::array::from_fn(|l| x[l * NJ + j]))) };
+    for b in 0..blocks {
+        let r = b * B..(b + 1) * B;
+        let t = robot.fast.rnea_generic(&soa(&q[r.clone()]), &soa(&qd[r.clone()]), &soa(&qdd[r.clone()]));
+        let out = &mut tau[r];
+        for (j, tj) in t.iter().enumerate() {
+            for l in 0..LANES {
+                out[l * NJ + j] = tj.0[l];
+            }
+        }
     }
 }

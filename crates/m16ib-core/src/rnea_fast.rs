@@ -12,14 +12,162 @@
 //!   σ = I_O ω̇ + ω × I_O ω + mρ × Q_iᵀa_i + r_i × F_{i+1} + σ_{i+1}
 //!   (eqs. 12–17 with the centre-of-mass terms expanded);
 //! - Q_i = Rz(θ_i) Rx(α_i) is applied as a planar rotation and, for the
-//!   twists 0 and ±90° of the M-16iB, a signed permutation;
+//!   twists 0 and ±90° of the M-16iB, a signed permutation; the products with
+//!   the structural zeros of r_i, mρ_i and I_O are left out at compile time;
 //! - the six sines and cosines at once ([`sin_cos6`]), no allocation.
+//!
+//! The arithmetic is generic over [`Real`]: `f64` for one state, [`Lanes`]
+//! for several states at once in SIMD registers (the batch entry point).
+//! Both run the same operations in the same order, so they agree bit for bit.
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 use std::f64::consts::FRAC_PI_2;
+use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
 use crate::robot::{Robot, NJ};
-use crate::trig::sin_cos6;
+use crate::trig;
+
+/// The scalar arithmetic of the recursion.
+pub trait Real:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self> + AddAssign + SubAssign
+{
+    /// The constant `x` in every lane.
+    fn splat(x: f64) -> Self;
+    /// sin and cos of six joint angles.
+    fn sin_cos6(q: &[Self; NJ]) -> ([Self; NJ], [Self; NJ]);
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn splat(x: f64) -> f64 {
+        x
+    }
+    #[inline(always)]
+    fn sin_cos6(q: &[f64; NJ]) -> ([f64; NJ], [f64; NJ]) {
+        trig::sin_cos6(q)
+    }
+}
+
+/// `N` states side by side: each operation applies lane by lane (and compiles
+/// to SIMD instructions).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(align(32))]
+pub struct Lanes<const N: usize>(pub [f64; N]);
+
+macro_rules! lanes_op {
+    ($tr:ident, $f:ident, $op:tt, $tra:ident, $fa:ident) => {
+        impl<const N: usize> $tr for Lanes<N> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                Lanes(std::array::from_fn(|i| self.0[i] $op o.0[i]))
+            }
+        }
+        impl<const N: usize> $tra for Lanes<N> {
+            #[inline(always)]
+            fn $fa(&mut self, o: Self) {
+                *self = *self $op o;
+            }
+        }
+    };
+}
+lanes_op!(Add, add, +, AddAssign, add_assign);
+lanes_op!(Sub, sub, -, SubAssign, sub_assign);
+
+impl<const N: usize> Mul for Lanes<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Lanes(std::array::from_fn(|i| self.0[i] * o.0[i]))
+    }
+}
+
+impl<const N: usize> Neg for Lanes<N> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Lanes(self.0.map(|x| -x))
+    }
+}
+
+impl<const N: usize> Real for Lanes<N> {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Lanes([x; N])
+    }
+    #[inline(always)]
+    fn sin_cos6(q: &[Self; NJ]) -> ([Self; NJ], [Self; NJ]) {
+        let (mut s, mut c) = ([Lanes([0.0; N]); NJ], [Lanes([0.0; N]); NJ]);
+        for j in 0..NJ {
+            for l in 0..N {
+                (s[j].0[l], c[j].0[l]) = trig::kernel(q[j].0[l]);
+            }
+        }
+        // Per state, the same rule as `trig::sin_cos6`.
+        for l in 0..N {
+            if !q.iter().all(|qj| qj.0[l].abs() < trig::KERNEL_LIMIT) {
+                for j in 0..NJ {
+                    (s[j].0[l], c[j].0[l]) = q[j].0[l].sin_cos();
+                }
+            }
+        }
+        (s, c)
+    }
+}
+
+/// A 3-vector of [`Real`]s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct V3<T> {
+    x: T,
+    y: T,
+    z: T,
+}
+
+impl<T: Real> V3<T> {
+    #[inline(always)]
+    fn new(x: T, y: T, z: T) -> Self {
+        V3 { x, y, z }
+    }
+    #[inline(always)]
+    fn zero() -> Self {
+        let z = T::splat(0.0);
+        V3 { x: z, y: z, z }
+    }
+    #[inline(always)]
+    fn splat(v: &[f64; 3]) -> Self {
+        V3::new(T::splat(v[0]), T::splat(v[1]), T::splat(v[2]))
+    }
+    #[inline(always)]
+    fn scale(self, k: T) -> Self {
+        V3::new(self.x * k, self.y * k, self.z * k)
+    }
+    #[inline(always)]
+    fn cross(self, b: Self) -> Self {
+        V3::new(self.y * b.z - self.z * b.y, self.z * b.x - self.x * b.z, self.x * b.y - self.y * b.x)
+    }
+}
+
+impl<T: Real> Add for V3<T> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        V3::new(self.x + o.x, self.y + o.y, self.z + o.z)
+    }
+}
+
+impl<T: Real> AddAssign for V3<T> {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Self) {
+        *self = *self + o;
+    }
+}
+
+impl<T: Real> SubAssign for V3<T> {
+    #[inline(always)]
+    fn sub_assign(&mut self, o: Self) {
+        *self = V3::new(self.x - o.x, self.y - o.y, self.z - o.z);
+    }
+}
 
 /// Rx(α) as the permutation it is for the usual twists.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,25 +192,13 @@ impl Twist {
         }
     }
 
-    /// Rx(α)ᵀ v.
-    #[inline(always)]
-    fn rot_t(self, v: Vector3<f64>) -> Vector3<f64> {
+    /// The (sin α, cos α) of the twist.
+    fn sin_cos(self) -> (f64, f64) {
         match self {
-            Twist::Zero => v,
-            Twist::PlusHalfPi => Vector3::new(v.x, v.z, -v.y),
-            Twist::MinusHalfPi => Vector3::new(v.x, -v.z, v.y),
-            Twist::General { s, c } => Vector3::new(v.x, c * v.y + s * v.z, -s * v.y + c * v.z),
-        }
-    }
-
-    /// Rx(α) v.
-    #[inline(always)]
-    fn rot(self, v: Vector3<f64>) -> Vector3<f64> {
-        match self {
-            Twist::Zero => v,
-            Twist::PlusHalfPi => Vector3::new(v.x, -v.z, v.y),
-            Twist::MinusHalfPi => Vector3::new(v.x, v.z, -v.y),
-            Twist::General { s, c } => Vector3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z),
+            Twist::Zero => (0.0, 1.0),
+            Twist::PlusHalfPi => (1.0, 0.0),
+            Twist::MinusHalfPi => (-1.0, 0.0),
+            Twist::General { s, c } => (s, c),
         }
     }
 }
@@ -90,56 +226,73 @@ const fn i_mask(c: Code) -> u32 {
 }
 
 /// The non-zero components of v as a mask (x: 1, y: 2, z: 4).
-fn mask(v: &Vector3<f64>) -> u32 {
-    (v.x != 0.0) as u32 | ((v.y != 0.0) as u32) << 1 | ((v.z != 0.0) as u32) << 2
+fn mask(v: &[f64; 3]) -> u32 {
+    (v[0] != 0.0) as u32 | ((v[1] != 0.0) as u32) << 1 | ((v[2] != 0.0) as u32) << 2
+}
+
+/// `on ? x·y : 0`, with `on` a constant after inlining.
+#[inline(always)]
+fn term<T: Real>(on: bool, x: T, y: T) -> T {
+    if on {
+        x * y
+    } else {
+        T::splat(0.0)
+    }
 }
 
 /// a × b for b with non-zero components `m` only (the others exactly zero);
 /// `m` is a constant after inlining, so the zero products are never computed.
 #[inline(always)]
-fn cross_m(m: u32, a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+fn cross_m<T: Real>(m: u32, a: V3<T>, b: V3<T>) -> V3<T> {
     let (bx, by, bz) = (m & 1 != 0, m & 2 != 0, m & 4 != 0);
-    let t = |on: bool, x: f64, y: f64| if on { x * y } else { 0.0 };
-    Vector3::new(
-        t(bz, a.y, b.z) - t(by, a.z, b.y),
-        t(bx, a.z, b.x) - t(bz, a.x, b.z),
-        t(by, a.x, b.y) - t(bx, a.y, b.x),
+    V3::new(
+        term(bz, a.y, b.z) - term(by, a.z, b.y),
+        term(bx, a.z, b.x) - term(bz, a.x, b.z),
+        term(by, a.x, b.y) - term(bx, a.y, b.x),
     )
 }
 
 /// Rx(α)ᵀ v for the twist of code `C`.
 #[inline(always)]
-fn rx_t<const C: Code>(tw: Twist, v: Vector3<f64>) -> Vector3<f64> {
+fn rx_t<const C: Code, T: Real>(tw: Twist, v: V3<T>) -> V3<T> {
     match twist_of(C) {
         0 => v,
-        1 => Vector3::new(v.x, v.z, -v.y),
-        2 => Vector3::new(v.x, -v.z, v.y),
-        _ => tw.rot_t(v),
+        1 => V3::new(v.x, v.z, -v.y),
+        2 => V3::new(v.x, -v.z, v.y),
+        _ => {
+            let (s, c) = tw.sin_cos();
+            let (s, c) = (T::splat(s), T::splat(c));
+            V3::new(v.x, c * v.y + s * v.z, -s * v.y + c * v.z)
+        }
     }
 }
 
 /// Rx(α) v for the twist of code `C`.
 #[inline(always)]
-fn rx<const C: Code>(tw: Twist, v: Vector3<f64>) -> Vector3<f64> {
+fn rx<const C: Code, T: Real>(tw: Twist, v: V3<T>) -> V3<T> {
     match twist_of(C) {
         0 => v,
-        1 => Vector3::new(v.x, -v.z, v.y),
-        2 => Vector3::new(v.x, v.z, -v.y),
-        _ => tw.rot(v),
+        1 => V3::new(v.x, -v.z, v.y),
+        2 => V3::new(v.x, v.z, -v.y),
+        _ => {
+            let (s, c) = tw.sin_cos();
+            let (s, c) = (T::splat(s), T::splat(c));
+            V3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z)
+        }
     }
 }
 
 /// Q_iᵀ v = Rx(α)ᵀ Rz(θ)ᵀ v.
 #[inline(always)]
-fn q_t<const C: Code>((s, c): (f64, f64), tw: Twist, v: Vector3<f64>) -> Vector3<f64> {
-    rx_t::<C>(tw, Vector3::new(c * v.x + s * v.y, -s * v.x + c * v.y, v.z))
+fn q_t<const C: Code, T: Real>((s, c): (T, T), tw: Twist, v: V3<T>) -> V3<T> {
+    rx_t::<C, T>(tw, V3::new(c * v.x + s * v.y, c * v.y - s * v.x, v.z))
 }
 
 /// Q_i v = Rz(θ) Rx(α) v.
 #[inline(always)]
-fn q_<const C: Code>((s, c): (f64, f64), tw: Twist, v: Vector3<f64>) -> Vector3<f64> {
-    let u = rx::<C>(tw, v);
-    Vector3::new(c * u.x - s * u.y, s * u.x + c * u.y, u.z)
+fn q_<const C: Code, T: Real>((s, c): (T, T), tw: Twist, v: V3<T>) -> V3<T> {
+    let u = rx::<C, T>(tw, v);
+    V3::new(c * u.x - s * u.y, s * u.x + c * u.y, u.z)
 }
 
 /// The constants of one body, in the frame F_{i+1} it carries.
@@ -147,12 +300,12 @@ fn q_<const C: Code>((s, c): (f64, f64), tw: Twist, v: Vector3<f64>) -> Vector3<
 struct Body {
     twist: Twist,
     /// r_i = Q_iᵀ a_i, from O_i to O_{i+1}.
-    r: Vector3<f64>,
+    r: [f64; 3],
     mass: f64,
     /// m ρ, the first moment about O_i.
-    m_rho: Vector3<f64>,
-    /// I_O, the inertia about O_i.
-    i_o: Matrix3<f64>,
+    m_rho: [f64; 3],
+    /// I_O, the inertia about O_i (row-major).
+    i_o: [[f64; 3]; 3],
     /// Its structure ([`Code`]).
     code: Code,
 }
@@ -160,15 +313,14 @@ struct Body {
 impl Body {
     /// I_O v without the structurally zero off-diagonal products.
     #[inline(always)]
-    fn i_o_mul<const C: Code>(&self, v: &Vector3<f64>) -> Vector3<f64> {
+    fn i_o_mul<const C: Code, T: Real>(&self, v: V3<T>) -> V3<T> {
         let m = i_mask(C);
-        let i = &self.i_o;
-        let t = |on: bool, x: f64, y: f64| if on { x * y } else { 0.0 };
+        let i = |r: usize, c: usize| T::splat(self.i_o[r][c]);
         let (xy, xz, yz) = (m & 1 != 0, m & 2 != 0, m & 4 != 0);
-        Vector3::new(
-            i[(0, 0)] * v.x + t(xy, i[(0, 1)], v.y) + t(xz, i[(0, 2)], v.z),
-            t(xy, i[(1, 0)], v.x) + i[(1, 1)] * v.y + t(yz, i[(1, 2)], v.z),
-            t(xz, i[(2, 0)], v.x) + t(yz, i[(2, 1)], v.y) + i[(2, 2)] * v.z,
+        V3::new(
+            i(0, 0) * v.x + term(xy, i(0, 1), v.y) + term(xz, i(0, 2), v.z),
+            term(xy, i(1, 0), v.x) + i(1, 1) * v.y + term(yz, i(1, 2), v.z),
+            term(xz, i(2, 0), v.x) + term(yz, i(2, 1), v.y) + i(2, 2) * v.z,
         )
     }
 }
@@ -193,34 +345,31 @@ const M16IB_CODES: [Code; 5] = [
 pub struct DhDynamics {
     bodies: [Body; NJ],
     /// a_1 = c̈_0 = −g in F_1.
-    a_base: Vector3<f64>,
+    a_base: [f64; 3],
+    /// Links 1–5 have the M-16iB's structure ([`M16IB_CODES`]).
+    specialised: bool,
 }
 
 impl DhDynamics {
     /// An all-zero value, replaced as soon as the robot it belongs to is assembled.
     pub(crate) fn placeholder() -> DhDynamics {
-        let body = Body {
-            twist: Twist::Zero,
-            r: Vector3::zeros(),
-            mass: 0.0,
-            m_rho: Vector3::zeros(),
-            i_o: Matrix3::zeros(),
-            code: ANY,
-        };
-        DhDynamics { bodies: [body; NJ], a_base: Vector3::zeros() }
+        let body = Body { twist: Twist::Zero, r: [0.0; 3], mass: 0.0, m_rho: [0.0; 3], i_o: [[0.0; 3]; 3], code: ANY };
+        DhDynamics { bodies: [body; NJ], a_base: [0.0; 3], specialised: false }
     }
 
     /// True when the recursion runs the code specialised for the M-16iB's links 1–5.
     pub fn is_specialised(&self) -> bool {
-        self.bodies[..5].iter().map(|b| b.code).eq(M16IB_CODES)
+        self.specialised
     }
 
     /// Folds `robot`'s constants (the payload into link 6).
     pub fn new(robot: &Robot) -> DhDynamics {
-        let bodies = std::array::from_fn(|i| {
+        let bodies: [Body; NJ] = std::array::from_fn(|i| {
             let row = robot.dh[i];
             let twist = Twist::new(row.alpha);
-            let r = twist.rot_t(Vector3::new(row.a, 0.0, row.b));
+            let (sa, ca) = twist.sin_cos();
+            // r = Rx(α)ᵀ (a, 0, b)
+            let r = Vector3::new(row.a, sa * row.b, ca * row.b);
             let link = robot.members[i];
             let mut mass = link.mass;
             let mut m_rho = link.mass * link.rho;
@@ -239,45 +388,61 @@ impl DhDynamics {
                 Twist::MinusHalfPi => 2,
                 Twist::General { .. } => 3,
             };
-            let i_code = mask(&Vector3::new(i_o[(0, 1)], i_o[(0, 2)], i_o[(1, 2)]));
+            let (r, m_rho): ([f64; 3], [f64; 3]) = (r.into(), m_rho.into());
+            let i_code = mask(&[i_o[(0, 1)], i_o[(0, 2)], i_o[(1, 2)]]);
             let code = twist_code | mask(&r) << 2 | mask(&m_rho) << 5 | i_code << 8;
-            Body { twist, r, mass, m_rho, i_o, code }
+            Body { twist, r, mass, m_rho, i_o: std::array::from_fn(|r| std::array::from_fn(|c| i_o[(r, c)])), code }
         });
-        DhDynamics { bodies, a_base: -robot.gravity }
+        let specialised = bodies[..5].iter().map(|b| b.code).eq(M16IB_CODES);
+        DhDynamics { bodies, a_base: (-robot.gravity).into(), specialised }
     }
 
     /// Motor torques τ (N·m): equal to [`crate::rnea::rnea`] to rounding.
     #[inline]
     pub fn rnea(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
-        if self.is_specialised() {
+        let arr = |v: &Vector6<f64>| -> [f64; NJ] { std::array::from_fn(|i| v[i]) };
+        Vector6::from(self.rnea_generic(&arr(q), &arr(qd), &arr(qdd)))
+    }
+
+    /// τ for one state (`T = f64`) or several side by side (`T = Lanes<N>`).
+    #[inline(always)]
+    pub fn rnea_generic<T: Real>(&self, q: &[T; NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
+        if self.specialised {
             // The M-16iB's links 1–5, link 6 with any payload.
-            self.rnea_with::<{ M16IB_CODES[0] }, { M16IB_CODES[1] }, { M16IB_CODES[2] }, { M16IB_CODES[3] }, { M16IB_CODES[4] }, ANY>(
-                q, qd, qdd,
-            )
+            const C: [Code; 5] = M16IB_CODES;
+            self.rnea_with::<{ C[0] }, { C[1] }, { C[2] }, { C[3] }, { C[4] }, ANY, T>(q, qd, qdd)
         } else {
-            self.rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY>(q, qd, qdd)
+            self.rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, T>(q, qd, qdd)
         }
     }
 
     #[inline(always)]
-    fn rnea_with<const T1: Code, const T2: Code, const T3: Code, const T4: Code, const T5: Code, const T6: Code>(
+    fn rnea_with<
+        const T1: Code,
+        const T2: Code,
+        const T3: Code,
+        const T4: Code,
+        const T5: Code,
+        const T6: Code,
+        T: Real,
+    >(
         &self,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-        qdd: &Vector6<f64>,
-    ) -> Vector6<f64> {
-        let (sin, cos) = sin_cos6(&[q[0], q[1], q[2], q[3], q[4], q[5]]);
-        let sc: [(f64, f64); NJ] = std::array::from_fn(|i| (sin[i], cos[i]));
+        q: &[T; NJ],
+        qd: &[T; NJ],
+        qdd: &[T; NJ],
+    ) -> [T; NJ] {
+        let (sin, cos) = T::sin_cos6(q);
+        let sc: [(T, T); NJ] = std::array::from_fn(|i| (sin[i], cos[i]));
         let b = &self.bodies;
-        let o0 = Out::base(self.a_base);
+        let o0 = Out::base(V3::splat(&self.a_base));
         let o1 = o0.next::<T1>(&b[0], sc[0], qd[0], qdd[0]);
         let o2 = o1.next::<T2>(&b[1], sc[1], qd[1], qdd[1]);
         let o3 = o2.next::<T3>(&b[2], sc[2], qd[2], qdd[2]);
         let o4 = o3.next::<T4>(&b[3], sc[3], qd[3], qdd[3]);
         let o5 = o4.next::<T5>(&b[4], sc[4], qd[4], qdd[4]);
         let o6 = o5.next::<T6>(&b[5], sc[5], qd[5], qdd[5]);
-        let mut tau = Vector6::zeros();
-        let z = Vector3::zeros();
+        let mut tau = [T::splat(0.0); NJ];
+        let z = V3::zero();
         let (f, n) = o6.inward::<T6>(&b[5], sc[5], z, z, &mut tau[5]);
         let (f, n) = o5.inward::<T5>(&b[4], sc[4], f, n, &mut tau[4]);
         let (f, n) = o4.inward::<T4>(&b[3], sc[3], f, n, &mut tau[3]);
@@ -291,31 +456,32 @@ impl DhDynamics {
 /// The outward state of one body: ω, ω̇ and the acceleration a of its origin, in
 /// the frame it carries, and the acceleration of the next origin.
 #[derive(Clone, Copy)]
-struct Out {
-    w: Vector3<f64>,
-    wd: Vector3<f64>,
-    a: Vector3<f64>,
-    a_next: Vector3<f64>,
+struct Out<T> {
+    w: V3<T>,
+    wd: V3<T>,
+    a: V3<T>,
+    a_next: V3<T>,
 }
 
-impl Out {
+impl<T: Real> Out<T> {
     #[inline(always)]
-    fn base(a_base: Vector3<f64>) -> Out {
-        Out { w: Vector3::zeros(), wd: Vector3::zeros(), a: a_base, a_next: a_base }
+    fn base(a_base: V3<T>) -> Self {
+        Out { w: V3::zero(), wd: V3::zero(), a: a_base, a_next: a_base }
     }
 
     /// The next body's state: eqs. (3)–(4) and the origin acceleration.
     #[inline(always)]
-    fn next<const C: Code>(&self, b: &Body, sc: (f64, f64), qd: f64, qdd: f64) -> Out {
+    fn next<const C: Code>(&self, b: &Body, sc: (T, T), qd: T, qdd: T) -> Self {
         let (w_p, wd_p) = (self.w, self.wd);
-        let u = Vector3::new(w_p.x, w_p.y, w_p.z + qd);
-        let ud = Vector3::new(wd_p.x + qd * w_p.y, wd_p.y - qd * w_p.x, wd_p.z + qdd);
-        let w = q_t::<C>(sc, b.twist, u);
-        let wd = q_t::<C>(sc, b.twist, ud);
-        let a = q_t::<C>(sc, b.twist, self.a_next);
+        let u = V3::new(w_p.x, w_p.y, w_p.z + qd);
+        let ud = V3::new(wd_p.x + qd * w_p.y, wd_p.y - qd * w_p.x, wd_p.z + qdd);
+        let w = q_t::<C, T>(sc, b.twist, u);
+        let wd = q_t::<C, T>(sc, b.twist, ud);
+        let a = q_t::<C, T>(sc, b.twist, self.a_next);
         let mut a_next = a;
         if r_mask(C) != 0 {
-            a_next += cross_m(r_mask(C), &wd, &b.r) + w.cross(&cross_m(r_mask(C), &w, &b.r));
+            let r = V3::splat(&b.r);
+            a_next += cross_m(r_mask(C), wd, r) + w.cross(cross_m(r_mask(C), w, r));
         }
         Out { w, wd, a, a_next }
     }
@@ -323,26 +489,20 @@ impl Out {
     /// Force and moment on this body from its parent, given its child's
     /// (F_{i+1}, σ_{i+1} in this body's frame); returns them in the parent's frame.
     #[inline(always)]
-    fn inward<const C: Code>(
-        &self,
-        b: &Body,
-        sc: (f64, f64),
-        f_c: Vector3<f64>,
-        n_c: Vector3<f64>,
-        tau: &mut f64,
-    ) -> (Vector3<f64>, Vector3<f64>) {
+    fn inward<const C: Code>(&self, b: &Body, sc: (T, T), f_c: V3<T>, n_c: V3<T>, tau: &mut T) -> (V3<T>, V3<T>) {
         let (w, wd, a) = (self.w, self.wd, self.a);
-        let mut f = b.mass * a + f_c;
-        let mut n = b.i_o_mul::<C>(&wd) + w.cross(&b.i_o_mul::<C>(&w)) + n_c;
+        let mut f = a.scale(T::splat(b.mass)) + f_c;
+        let mut n = b.i_o_mul::<C, T>(wd) + w.cross(b.i_o_mul::<C, T>(w)) + n_c;
         if m_rho_mask(C) != 0 {
-            f += cross_m(m_rho_mask(C), &wd, &b.m_rho) + w.cross(&cross_m(m_rho_mask(C), &w, &b.m_rho));
-            n -= cross_m(m_rho_mask(C), &a, &b.m_rho); // mρ × a
+            let m_rho = V3::splat(&b.m_rho);
+            f += cross_m(m_rho_mask(C), wd, m_rho) + w.cross(cross_m(m_rho_mask(C), w, m_rho));
+            n -= cross_m(m_rho_mask(C), a, m_rho); // mρ × a
         }
         if r_mask(C) != 0 {
-            n -= cross_m(r_mask(C), &f_c, &b.r); // r × F_{i+1}
+            n -= cross_m(r_mask(C), f_c, V3::splat(&b.r)); // r × F_{i+1}
         }
         // τ_i = z_i · Q_i σ = (Rx(α) σ)_z.
-        *tau = rx::<C>(b.twist, n).z;
-        (q_::<C>(sc, b.twist, f), q_::<C>(sc, b.twist, n))
+        *tau = rx::<C, T>(b.twist, n).z;
+        (q_::<C, T>(sc, b.twist, f), q_::<C, T>(sc, b.twist, n))
     }
 }

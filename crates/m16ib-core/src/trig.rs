@@ -17,7 +17,7 @@ const P3: f64 = 2.022_266_248_795_950_6e-21; // the rest
 /// (sin x, cos x).
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1e5) {
+    if !(x.abs() < KERNEL_LIMIT) {
         return x.sin_cos();
     }
     kernel(x)
@@ -30,7 +30,7 @@ pub fn sin_cos6(x: &[f64; 6]) -> ([f64; 6], [f64; 6]) {
     for i in 0..6 {
         (s[i], c[i]) = kernel(x[i]);
     }
-    if !x.iter().all(|x| x.abs() < 1e5) {
+    if !x.iter().all(|x| x.abs() < KERNEL_LIMIT) {
         for i in 0..6 {
             (s[i], c[i]) = x[i].sin_cos();
         }
@@ -38,9 +38,12 @@ pub fn sin_cos6(x: &[f64; 6]) -> ([f64; 6], [f64; 6]) {
     (s, c)
 }
 
-/// The reduction and series for |x| < 1e5, without branches.
+/// |x| below which [`kernel`] is accurate.
+pub const KERNEL_LIMIT: f64 = 1e5;
+
+/// The reduction and series for |x| < [`KERNEL_LIMIT`], without branches.
 #[inline(always)]
-fn kernel(x: f64) -> (f64, f64) {
+pub fn kernel(x: f64) -> (f64, f64) {
     // k = round(2x/π) by the 1.5·2⁵² trick (no libm `round` on baseline x86-64);
     // the low bits of the shifted value are k mod 4.
     let shifted = x * FRAC_2_PI + MAGIC;
