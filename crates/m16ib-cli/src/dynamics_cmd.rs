@@ -45,19 +45,19 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     })();
     let written = written.inspect_err(|_| out.remove_created())?;
 
-    println!(
+    say!(
         "m16ib dynamics: {}, {} kg, dt {} s, {} rates",
         a.trj.display(),
         a.mass,
         traj.dt,
         a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
     );
-    print!("{}", Summary::with_limits(&limits, &traj));
+    say_raw!("{}", Summary::with_limits(&limits, &traj));
     let code = verdict::report(&a.limits, &limits, &traj);
     for p in &written {
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
-    println!("took {:.2} ms ({:.2} ms computing)", started.elapsed().as_secs_f64() * 1e3, computed.as_secs_f64() * 1e3);
+    say!("took {:.2} ms ({:.2} ms computing)", started.elapsed().as_secs_f64() * 1e3, computed.as_secs_f64() * 1e3);
     Ok(code)
 }
 

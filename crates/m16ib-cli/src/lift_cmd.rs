@@ -62,7 +62,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
 
     let summary = Summary::with_limits(&limits, &traj);
     let d = spec.path.direction;
-    println!(
+    say!(
         "m16ib lift: {} kg, {} m along ({:.3}, {:.3}, {:.3}) from ({}, {}, {}) m in {} s, dt {} s, {} rates",
         a.mass,
         a.height,
@@ -76,16 +76,16 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         a.dt,
         a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
     );
-    print!("{summary}");
+    say_raw!("{summary}");
     let code = verdict::report(&a.limits, &limits, &traj);
     if a.mass > RATED_PAYLOAD {
-        println!("warning: {} kg is above the M-16iB/20's rated payload of {RATED_PAYLOAD} kg", a.mass);
+        say!("warning: {} kg is above the M-16iB/20's rated payload of {RATED_PAYLOAD} kg", a.mass);
     }
     let iters = traj.ik_iterations.iter().max().copied().unwrap_or(0);
-    println!("IK: at most {iters} iterations per point");
+    say!("IK: at most {iters} iterations per point");
     for p in &written {
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
-    println!("took {:.2} ms ({:.2} ms computing)", started.elapsed().as_secs_f64() * 1e3, computed.as_secs_f64() * 1e3);
+    say!("took {:.2} ms ({:.2} ms computing)", started.elapsed().as_secs_f64() * 1e3, computed.as_secs_f64() * 1e3);
     Ok(code)
 }

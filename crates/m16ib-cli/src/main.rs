@@ -1,6 +1,22 @@
 //! `m16ib`: plan a motion for the FANUC M-16iB and report what every joint
 //! motor must deliver to follow it.
 
+/// `println!` that ignores a closed stdout (`m16ib lift | head` must not panic).
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
+/// `print!` that ignores a closed stdout.
+macro_rules! say_raw {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($t)*);
+    }};
+}
+
 mod args;
 mod dynamics_cmd;
 mod lift_cmd;

@@ -41,9 +41,9 @@ pub fn report(args: &LimitsArgs, limits: &Limits, traj: &Trajectory) -> ExitCode
     };
     let none = if unchecked.is_empty() { String::new() } else { format!("; no {} limits", unchecked.join(" or ")) };
     let exceeded = if violations.is_empty() { "none".to_string() } else { violations.len().to_string() };
-    println!("limits ({source}): {exceeded} exceeded; checked {}{none}", checked.join(", "));
+    say!("limits ({source}): {exceeded} exceeded; checked {}{none}", checked.join(", "));
     for v in &violations {
-        println!("  exceeded: {v}");
+        say!("  exceeded: {v}");
     }
     if args.strict && !violations.is_empty() {
         eprintln!("error: {} limit(s) exceeded (--strict)", violations.len());

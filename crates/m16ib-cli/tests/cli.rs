@@ -126,3 +126,21 @@ fn a_failed_run_keeps_earlier_outputs_intact() {
     assert_eq!(std::fs::read(out.join("lift.trj")).unwrap(), before);
     assert_eq!(std::fs::read_dir(&out).unwrap().count(), 2);
 }
+
+#[test]
+fn a_closed_stdout_does_not_panic() {
+    // `m16ib lift | head -1`: the reader goes away before the summary is written.
+    let out = scratch("closed-stdout");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_m16ib"))
+        .args(["lift", "--out", out.to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(o.status.code(), Some(0));
+    assert!(out.join("lift.trj").exists());
+}
