@@ -54,6 +54,11 @@ pub enum Error {
     /// says which ("write", "create the folder", …).
     #[error("cannot {action} {}: {source}", path.display())]
     Io { action: &'static str, path: PathBuf, source: std::io::Error },
+
+    /// An output could not be encoded; `format` names it ("MCAP", "PNG", …)
+    /// and `reason` is the encoder's own message.
+    #[error("cannot encode the {format} output: {reason}")]
+    Encode { format: &'static str, reason: String },
 }
 
 impl Error {
