@@ -1,0 +1,116 @@
+//! `lift.layout.json`: a Foxglove layout for `lift.mcap`.
+//!
+//! Foxglove's layout file is the JSON it exports from the Layouts menu:
+//! `configById` maps panel ids (`Type!suffix`) to each panel's settings,
+//! `layout` arranges them as a binary tree of splits (`first`, `second`,
+//! `direction`, `splitPercentage`). This one has a 3D panel following
+//! `base_link` with `/scene` and `/end_effector/pose` shown, beside three
+//! plots against time: joint positions, joint velocities and motor torques.
+//! Import it in Foxglove with Layouts → "Import from file…".
+
+use serde_json::{json, Value};
+
+use crate::mcap::topics;
+use crate::motion::JOINT_NAMES;
+
+/// One Plot panel: `field` of every joint in `/joint_states`.
+fn joint_plot(title: &str, field: &str) -> Value {
+    let paths: Vec<Value> = (0..JOINT_NAMES.len())
+        .map(|i| {
+            json!({
+                "value": format!("{}.joints[{i}].{field}", topics::JOINT_STATES),
+                "enabled": true,
+                "timestampMethod": "receiveTime",
+                "label": format!("joint {}", i + 1)
+            })
+        })
+        .collect();
+    json!({
+        "foxglovePanelTitle": title,
+        "paths": paths,
+        "showXAxisLabels": true,
+        "showYAxisLabels": true,
+        "showLegend": true,
+        "legendDisplay": "floating",
+        "showPlotValuesInLegend": false,
+        "isSynced": true,
+        "xAxisVal": "timestamp",
+        "sidebarDimension": 240
+    })
+}
+
+/// The layout as a JSON value.
+pub fn layout() -> Value {
+    json!({
+        "configById": {
+            "3D!m16ib": {
+                "foxglovePanelTitle": "M-16iB lift",
+                "followTf": "base_link",
+                "followMode": "follow-pose",
+                "cameraState": {
+                    "perspective": true,
+                    "distance": 3.5,
+                    "phi": 65.0,
+                    "thetaOffset": 135.0,
+                    "target": [0.0, 0.0, 0.0],
+                    "targetOffset": [0.0, 0.3, 0.6],
+                    "targetOrientation": [0.0, 0.0, 0.0, 1.0],
+                    "fovy": 45.0,
+                    "near": 0.01,
+                    "far": 100.0
+                },
+                "scene": { "enableStats": false },
+                "transforms": { "showLabel": true, "axisScale": 0.6 },
+                "topics": {
+                    (topics::SCENE): { "visible": true },
+                    (topics::END_EFFECTOR_POSE): { "visible": true },
+                    (topics::TF): { "visible": true }
+                },
+                "layers": {
+                    "grid": {
+                        "visible": true,
+                        "frameLocked": true,
+                        "label": "Grid",
+                        "instanceId": "grid",
+                        "layerId": "foxglove.Grid",
+                        "frameId": "base_link",
+                        "size": 4,
+                        "divisions": 40,
+                        "lineWidth": 1,
+                        "color": "#248eff80",
+                        "position": [0, 0, 0],
+                        "rotation": [0, 0, 0],
+                        "order": 1
+                    }
+                }
+            },
+            "Plot!positions": joint_plot("Joint positions (rad)", "position"),
+            "Plot!velocities": joint_plot("Joint velocities (rad/s)", "velocity"),
+            "Plot!torques": joint_plot("Motor torques (N·m)", "effort")
+        },
+        "globalVariables": {},
+        "userNodes": {},
+        "playbackConfig": { "speed": 1.0 },
+        "layout": {
+            "direction": "row",
+            "splitPercentage": 55,
+            "first": "3D!m16ib",
+            "second": {
+                "direction": "column",
+                "splitPercentage": 33,
+                "first": "Plot!positions",
+                "second": {
+                    "direction": "column",
+                    "splitPercentage": 50,
+                    "first": "Plot!velocities",
+                    "second": "Plot!torques"
+                }
+            }
+        }
+    })
+}
+
+/// The layout file's text.
+pub fn layout_json() -> String {
+    format!("{:#}\n", layout())
+}

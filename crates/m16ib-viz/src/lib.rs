@@ -1,0 +1,36 @@
+//! # m16ib-viz
+//!
+//! See an m16ib motion: an MCAP log that Foxglove opens as it is (the arm
+//! moving in the 3D panel, joint states, torques, end-effector motion and
+//! joint wrenches to plot), a Foxglove layout that shows it all at once, and
+//! PNG figures like the report's Figs. 5–12, drawn without system fonts.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`motion`] | the link frames `base_link` → `link_1` … `link_6` → `tool0`, end-effector motion, joint wrenches |
+//! | [`schemas`] | the JSON Schemas embedded in the MCAP (`foxglove.*` and `m16ib.*`) |
+//! | [`mcap`] | `lift.mcap`: chunked, zstd-compressed, indexed |
+//! | [`layout`] | `lift.layout.json`: a Foxglove layout (3D panel and plots) |
+//! | [`plots`] | the PNG figures |
+//! | [`canvas`] | the small rasteriser behind them: lines, text, PNG |
+//!
+//! Plain functions of a robot and a trajectory, for the CLI and the Python
+//! bindings alike:
+//!
+//! ```
+//! use m16ib_core::{lift::{lift, LiftSpec}, Robot};
+//! let robot = Robot::m16ib(2.0);
+//! let traj = lift(&robot, &LiftSpec::default()).unwrap();
+//! let bytes = m16ib_viz::mcap::mcap_bytes(&robot, &traj, &Default::default()).unwrap();
+//! assert_eq!(&bytes[..8], b"\x89MCAP0\r\n");
+//! ```
+
+pub mod canvas;
+pub mod layout;
+pub mod mcap;
+pub mod motion;
+pub mod plots;
+pub mod schemas;
+
+pub use crate::mcap::{mcap_bytes, write_mcap, McapOptions};
+pub use crate::plots::{figures, write_plots, Figure};

@@ -1,0 +1,348 @@
+//! `lift.mcap`: the trajectory as an MCAP log that Foxglove opens as it is.
+//!
+//! Chunked, zstd-compressed, with message and chunk indexes, statistics and a
+//! summary section (the `mcap` crate's writer). Every channel is JSON
+//! (message encoding `json`) with its JSON Schema embedded (schema encoding
+//! `jsonschema`, see [`crate::schemas`]).
+//!
+//! | topic | schema | per | content |
+//! |---|---|---|---|
+//! | `/joint_states` | `foxglove.JointStates` | sample | `joint_1` … `joint_6`: θ, θ̇, θ̈, effort = τ |
+//! | `/tf` | `foxglove.FrameTransforms` | sample | `base_link` → `link_1` … `link_6` → `tool0` ([`crate::motion`]) |
+//! | `/scene` | `foxglove.SceneUpdate` | [`McapOptions::scene_period`] | links, joints, centres of mass, block, path |
+//! | `/end_effector/pose` | `foxglove.PoseInFrame` | sample | F_7 in `base_link` |
+//! | `/end_effector/state` | `m16ib.EndEffectorState` | sample | O_7's position, velocity, acceleration; ω, ω̇ |
+//! | `/joint_wrenches` | `m16ib.JointWrenches` | sample | F_i, σ_i of joints 1 … 6 and the payload, base axes |
+//!
+//! Log time, publish time and every message's `timestamp` are the recording
+//! start plus the sample time t_k. A metadata record `m16ib` holds the run's
+//! parameters.
+
+use std::collections::BTreeMap;
+use std::io::Cursor;
+
+use m16ib_core::fk::Pose;
+use m16ib_core::robot::{Robot, NJ, NM};
+use m16ib_core::{Error, Result, Trajectory};
+use nalgebra::{UnitQuaternion, Vector3};
+use serde_json::{json, Value};
+
+use crate::motion::{
+    check_trajectory, dh_fixed, end_effector, local_transforms, members_at, wrenches, FRAME_NAMES, JOINT_NAMES,
+};
+use crate::schemas;
+
+/// 2026-01-01T00:00:00Z in nanoseconds since the Unix epoch: the default recording start.
+pub const DEFAULT_START_NS: u64 = 1_767_225_600_000_000_000;
+
+/// Topic names.
+pub mod topics {
+    /// `foxglove.JointStates`.
+    pub const JOINT_STATES: &str = "/joint_states";
+    /// `foxglove.FrameTransforms`.
+    pub const TF: &str = "/tf";
+    /// `foxglove.SceneUpdate`.
+    pub const SCENE: &str = "/scene";
+    /// `foxglove.PoseInFrame`.
+    pub const END_EFFECTOR_POSE: &str = "/end_effector/pose";
+    /// `m16ib.EndEffectorState`.
+    pub const END_EFFECTOR_STATE: &str = "/end_effector/state";
+    /// `m16ib.JointWrenches`.
+    pub const JOINT_WRENCHES: &str = "/joint_wrenches";
+}
+
+/// How the log is written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct McapOptions {
+    /// Recording start: the log time of t = 0, in ns since the Unix epoch.
+    pub start_ns: u64,
+    /// Longest time between two `/scene` messages (s); it is also sent at t_0.
+    /// Foxglove shows the latest scene before the playhead, so any period
+    /// keeps the geometry visible; a short one makes seeking cheap.
+    pub scene_period: f64,
+}
+
+impl Default for McapOptions {
+    /// Starts at [`DEFAULT_START_NS`], a scene every 0.2 s.
+    fn default() -> Self {
+        McapOptions { start_ns: DEFAULT_START_NS, scene_period: 0.2 }
+    }
+}
+
+fn encode_err(e: impl std::fmt::Display) -> Error {
+    Error::Encode { format: "MCAP", reason: e.to_string() }
+}
+
+/// Log time of sample time `t` (s).
+pub fn log_time(start_ns: u64, t: f64) -> u64 {
+    start_ns + (t * 1e9).round() as u64
+}
+
+fn stamp(ns: u64) -> Value {
+    json!({ "sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000 })
+}
+
+fn xyz(v: &Vector3<f64>) -> Value {
+    json!({ "x": v.x, "y": v.y, "z": v.z })
+}
+
+fn quat(p: &Pose) -> Value {
+    let q = UnitQuaternion::from_rotation_matrix(&p.rotation);
+    json!({ "x": q.i, "y": q.j, "z": q.k, "w": q.w })
+}
+
+fn pose_json(p: &Pose) -> Value {
+    json!({ "position": xyz(&p.translation.vector), "orientation": quat(p) })
+}
+
+fn identity_pose() -> Value {
+    pose_json(&Pose::identity())
+}
+
+fn rgba(c: [f64; 4]) -> Value {
+    json!({ "r": c[0], "g": c[1], "b": c[2], "a": c[3] })
+}
+
+/// A scene entity with Foxglove's every required field.
+fn entity(ns: u64, frame: &str, id: &str, prims: Vec<(&str, Value)>) -> Value {
+    let mut e = json!({
+        "timestamp": stamp(ns),
+        "frame_id": frame,
+        "id": id,
+        "lifetime": { "sec": 0, "nsec": 0 },
+        "frame_locked": true,
+        "metadata": [],
+        "arrows": [], "cubes": [], "spheres": [], "cylinders": [], "lines": [],
+        "triangles": [], "texts": [], "models": []
+    });
+    for (kind, items) in prims {
+        e[kind] = items;
+    }
+    e
+}
+
+/// A cylinder of diameter `d` from `a` to `b` (in the entity's frame).
+fn rod(a: Vector3<f64>, b: Vector3<f64>, d: f64, color: [f64; 4]) -> Option<Value> {
+    let axis = b - a;
+    let len = axis.norm();
+    if len < 1e-9 {
+        return None;
+    }
+    let rot = UnitQuaternion::rotation_between(&Vector3::z(), &axis)
+        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+    let mid = (a + b) * 0.5;
+    Some(json!({
+        "pose": { "position": xyz(&mid), "orientation": { "x": rot.i, "y": rot.j, "z": rot.k, "w": rot.w } },
+        "size": { "x": d, "y": d, "z": len },
+        "bottom_scale": 1.0, "top_scale": 1.0,
+        "color": rgba(color)
+    }))
+}
+
+/// Side of the cube drawn for the block (m); the dynamics treat it as a point mass at O_7.
+pub const BLOCK_SIDE: f64 = 0.08;
+
+const LINK_COLOR: [f64; 4] = [0.98, 0.78, 0.05, 1.0]; // FANUC yellow
+const JOINT_COLOR: [f64; 4] = [0.25, 0.25, 0.28, 1.0];
+const COM_COLOR: [f64; 4] = [0.85, 0.1, 0.1, 0.9];
+const BLOCK_COLOR: [f64; 4] = [0.15, 0.45, 0.85, 1.0];
+const PATH_COLOR: [f64; 4] = [0.1, 0.7, 0.3, 1.0];
+
+/// The scene at log time `ns`: each link as rods along its DH offsets b_i
+/// (along z) and a_i (along x), a joint housing on its axis and a sphere at
+/// its centre of mass (volume ∝ mass), all locked to `link_i`; a pedestal in
+/// `base_link`; the block as a cube centred on O_7 in `tool0`; the planned
+/// straight path in `base_link`.
+fn scene(robot: &Robot, ns: u64, path: &[Vector3<f64>]) -> Value {
+    let mut entities = Vec::with_capacity(NJ + 3);
+    let pedestal = json!({
+        "pose": { "position": { "x": 0.0, "y": 0.0, "z": -0.03 }, "orientation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0 } },
+        "size": { "x": 0.45, "y": 0.45, "z": 0.06 },
+        "color": rgba(JOINT_COLOR)
+    });
+    entities.push(entity(ns, FRAME_NAMES[0], "base", vec![("cubes", json!([pedestal]))]));
+    for i in 1..=NJ {
+        let dh = &robot.dh[i - 1];
+        let d = 0.16 - 0.015 * i as f64; // thinner towards the wrist
+        let elbow = Vector3::new(0.0, 0.0, dh.b);
+        let end = Vector3::new(dh.a, 0.0, dh.b);
+        let mut cyl: Vec<Value> = [
+            rod(Vector3::zeros(), elbow, d, LINK_COLOR),
+            rod(elbow, end, d, LINK_COLOR),
+            rod(Vector3::new(0.0, 0.0, -0.6 * d), Vector3::new(0.0, 0.0, 0.6 * d), 1.25 * d, JOINT_COLOR),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        if i == NJ {
+            // The flange disc at O_7.
+            cyl.extend(rod(end - Vector3::z() * 0.01, end, 0.12, JOINT_COLOR));
+        }
+        // ρ_i is in F_{i+1}, which is link_i turned by Rx(α_i) (the rotation of D_i).
+        let body = &robot.members[i - 1];
+        let com = dh_fixed(robot, i).rotation * body.rho;
+        let r = 0.05 * (body.mass / 39.0).cbrt();
+        let sphere = json!({
+            "pose": { "position": xyz(&com), "orientation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0 } },
+            "size": { "x": 2.0 * r, "y": 2.0 * r, "z": 2.0 * r },
+            "color": rgba(COM_COLOR)
+        });
+        entities.push(entity(
+            ns,
+            FRAME_NAMES[i],
+            FRAME_NAMES[i],
+            vec![("cylinders", Value::Array(cyl)), ("spheres", json!([sphere]))],
+        ));
+    }
+    let block = json!({
+        "pose": identity_pose(),
+        "size": { "x": BLOCK_SIDE, "y": BLOCK_SIDE, "z": BLOCK_SIDE },
+        "color": rgba(BLOCK_COLOR)
+    });
+    entities.push(entity(ns, FRAME_NAMES[NJ + 1], "block", vec![("cubes", json!([block]))]));
+    let line = json!({
+        "type": 0,
+        "pose": identity_pose(),
+        "thickness": 3.0,
+        "scale_invariant": true,
+        "points": path.iter().map(xyz).collect::<Vec<_>>(),
+        "color": rgba(PATH_COLOR),
+        "colors": [],
+        "indices": []
+    });
+    entities.push(entity(ns, FRAME_NAMES[0], "path", vec![("lines", json!([line]))]));
+    json!({ "deletions": [], "entities": entities })
+}
+
+/// The MCAP bytes of `traj` (see the module table). `robot` must be the model
+/// the trajectory was planned with.
+pub fn mcap_bytes(robot: &Robot, traj: &Trajectory, opts: &McapOptions) -> Result<Vec<u8>> {
+    check_trajectory(traj)?;
+    if !opts.scene_period.is_finite() || opts.scene_period <= 0.0 {
+        return Err(Error::invalid("scene_period", opts.scene_period, "must be a finite period > 0 s"));
+    }
+    let last = *traj.t.last().unwrap_or(&0.0);
+    if (u64::MAX - opts.start_ns) as f64 / 1e9 <= last {
+        return Err(Error::invalid("start_ns", opts.start_ns, "leaves no room for the trajectory's times in u64 ns"));
+    }
+
+    let mut w = mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .library(concat!("m16ib-viz ", env!("CARGO_PKG_VERSION")))
+        .compression_threads(0)
+        .create(Cursor::new(Vec::new()))
+        .map_err(encode_err)?;
+
+    // Metadata first: it is written outside chunks, and would otherwise close a chunk
+    // holding only the schema and channel records.
+    let metadata = mcap::records::Metadata {
+        name: "m16ib".into(),
+        metadata: BTreeMap::from([
+            ("robot".into(), "FANUC M-16iB, DH model of the report (Annex A)".into()),
+            ("payload_kg".into(), format!("{}", robot.members[NJ].mass)),
+            ("samples".into(), traj.len().to_string()),
+            ("dt_s".into(), format!("{}", traj.dt)),
+            ("duration_s".into(), format!("{last}")),
+            ("recording_start_ns".into(), opts.start_ns.to_string()),
+            ("torque_sign".into(), "motor torque, positive about each joint's z axis".into()),
+            ("generator".into(), concat!("m16ib-viz ", env!("CARGO_PKG_VERSION")).into()),
+        ]),
+    };
+    w.write_metadata(&metadata).map_err(encode_err)?;
+
+    let mut channel = |topic: &str, name: &str, schema: Value| -> Result<u16> {
+        let text = serde_json::to_vec(&schema).map_err(encode_err)?;
+        let id = w.add_schema(name, "jsonschema", &text).map_err(encode_err)?;
+        w.add_channel(id, topic, "json", &BTreeMap::new()).map_err(encode_err)
+    };
+    let ch_joints = channel(topics::JOINT_STATES, schemas::JOINT_STATES, schemas::joint_states())?;
+    let ch_tf = channel(topics::TF, schemas::FRAME_TRANSFORMS, schemas::frame_transforms())?;
+    let ch_scene = channel(topics::SCENE, schemas::SCENE_UPDATE, schemas::scene_update())?;
+    let ch_pose = channel(topics::END_EFFECTOR_POSE, schemas::POSE_IN_FRAME, schemas::pose_in_frame())?;
+    let ch_ee = channel(topics::END_EFFECTOR_STATE, schemas::END_EFFECTOR_STATE, schemas::end_effector_state())?;
+    let ch_wrench = channel(topics::JOINT_WRENCHES, schemas::JOINT_WRENCHES, schemas::joint_wrenches())?;
+
+    let ee: Vec<_> = (0..traj.len()).map(|k| end_effector(robot, &traj.q[k], &traj.qd[k], &traj.qdd[k])).collect();
+    let path: Vec<Vector3<f64>> = ee.iter().map(|e| e.pose.translation.vector).collect();
+    let mut seq = 0u32;
+    let mut next_scene = 0.0;
+    for k in 0..traj.len() {
+        let t = traj.t[k];
+        let ns = log_time(opts.start_ns, t);
+        let mut write = |channel_id: u16, msg: &Value| -> Result<()> {
+            let data = serde_json::to_vec(msg).map_err(encode_err)?;
+            seq += 1;
+            let header = mcap::records::MessageHeader { channel_id, sequence: seq, log_time: ns, publish_time: ns };
+            w.write_to_known_channel(&header, &data).map_err(encode_err)
+        };
+
+        let joints: Vec<Value> = (0..NJ)
+            .map(|i| {
+                json!({
+                    "name": JOINT_NAMES[i],
+                    "position": traj.q[k][i],
+                    "velocity": traj.qd[k][i],
+                    "acceleration": traj.qdd[k][i],
+                    "effort": traj.tau[k][i]
+                })
+            })
+            .collect();
+        write(ch_joints, &json!({ "timestamp": stamp(ns), "joints": joints }))?;
+
+        let local = local_transforms(robot, &traj.q[k]);
+        let transforms: Vec<Value> = (0..=NJ)
+            .map(|j| {
+                json!({
+                    "timestamp": stamp(ns),
+                    "parent_frame_id": FRAME_NAMES[j],
+                    "child_frame_id": FRAME_NAMES[j + 1],
+                    "translation": xyz(&local[j].translation.vector),
+                    "rotation": quat(&local[j])
+                })
+            })
+            .collect();
+        write(ch_tf, &json!({ "transforms": transforms }))?;
+
+        if k == 0 || t >= next_scene - 1e-9 * opts.scene_period {
+            write(ch_scene, &scene(robot, ns, &path))?;
+            next_scene = t + opts.scene_period;
+        }
+
+        let e = &ee[k];
+        write(ch_pose, &json!({ "timestamp": stamp(ns), "frame_id": FRAME_NAMES[0], "pose": pose_json(&e.pose) }))?;
+        write(
+            ch_ee,
+            &json!({
+                "timestamp": stamp(ns),
+                "frame_id": FRAME_NAMES[0],
+                "position": xyz(&e.pose.translation.vector),
+                "velocity": xyz(&e.velocity),
+                "acceleration": xyz(&e.acceleration),
+                "angular_velocity": xyz(&e.angular_velocity),
+                "angular_acceleration": xyz(&e.angular_acceleration)
+            }),
+        )?;
+
+        let wr = wrenches(robot, &traj.q[k], &members_at(robot, traj, k));
+        let items: Vec<Value> = (0..NM)
+            .map(|i| {
+                let (name, origin) = if i < NJ { (JOINT_NAMES[i], FRAME_NAMES[i + 1]) } else { ("payload", FRAME_NAMES[NJ + 1]) };
+                json!({ "name": name, "origin_frame_id": origin, "force": xyz(&wr[i].force), "moment": xyz(&wr[i].moment) })
+            })
+            .collect();
+        write(ch_wrench, &json!({ "timestamp": stamp(ns), "frame_id": FRAME_NAMES[0], "wrenches": items }))?;
+    }
+    w.finish().map_err(encode_err)?;
+    Ok(w.into_inner().into_inner())
+}
+
+/// Writes [`mcap_bytes`] to `path` atomically (nothing is left on failure).
+pub fn write_mcap(
+    path: impl AsRef<std::path::Path>,
+    robot: &Robot,
+    traj: &Trajectory,
+    opts: &McapOptions,
+) -> Result<()> {
+    let bytes = mcap_bytes(robot, traj, opts)?;
+    m16ib_core::output::write_atomic(path, &bytes)
+}
