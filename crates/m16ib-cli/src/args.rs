@@ -45,6 +45,12 @@ pub struct LiftArgs {
     /// Output folder (created if needed).
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
+    /// Do not write lift.mcap and lift.layout.json (the Foxglove log and layout).
+    #[arg(long)]
+    pub no_mcap: bool,
+    /// Do not write the PNG figures in plots/.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 /// `--rates` choices.

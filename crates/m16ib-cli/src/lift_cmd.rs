@@ -9,6 +9,8 @@ use m16ib_core::path::LinePath;
 use m16ib_core::rates::RateMethod;
 use m16ib_core::summary::Summary;
 use m16ib_core::{csv, trj, Error, Payload, Result, Robot};
+use m16ib_viz::layout::layout_json;
+use m16ib_viz::McapOptions;
 use nalgebra::Vector3;
 
 use clap::ValueEnum;
@@ -49,14 +51,34 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
 
     let trj_text = trj::to_trj_string(&traj);
     let csv_text = csv::to_csv_string(&traj);
+    // Encoded before any folder is made, so an encoding failure leaves nothing behind.
+    let mcap = if a.no_mcap { None } else { Some(m16ib_viz::mcap_bytes(&robot, &traj, &McapOptions::default())?) };
+    let figures = if a.no_plots { Vec::new() } else { m16ib_viz::figures(&robot, &traj)? };
     let out = OutDir::create(&a.out)?;
+    let plots = if figures.is_empty() {
+        None
+    } else {
+        Some(OutDir::create(&out.path.join("plots")).inspect_err(|_| out.remove_created())?)
+    };
     let written = (|| {
         let mut staged = Staged::new();
         staged.add(out.path.join("lift.trj"), trj_text.as_bytes())?;
         staged.add(out.path.join("lift.csv"), csv_text.as_bytes())?;
+        if let Some(bytes) = &mcap {
+            staged.add(out.path.join("lift.mcap"), bytes)?;
+            staged.add(out.path.join("lift.layout.json"), layout_json().as_bytes())?;
+        }
+        if let Some(dir) = &plots {
+            for f in &figures {
+                staged.add(dir.path.join(f.file_name), &f.png)?;
+            }
+        }
         staged.commit()
     })();
-    let written = written.inspect_err(|_| out.remove_created())?;
+    let written = written.inspect_err(|_| {
+        plots.iter().for_each(OutDir::remove_created);
+        out.remove_created()
+    })?;
 
     let summary = Summary::new(&robot, &traj);
     let d = spec.path.direction;

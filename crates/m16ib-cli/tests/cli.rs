@@ -33,10 +33,50 @@ fn lift_writes_trj_and_csv_and_a_summary() {
     let row2 = stdout.lines().find(|l| l.trim_start().starts_with("2 ")).unwrap();
     let peak: f64 = row2.split_whitespace().nth(1).unwrap().parse().unwrap();
     assert!((peak - 244.9).abs() < 0.5, "{row2}");
-    // Only the two outputs, no temporaries.
-    let mut names: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
-    names.sort();
-    assert_eq!(names, ["lift.csv", "lift.trj"]);
+    // Only the outputs, no temporaries.
+    assert_eq!(names(&out), ["lift.csv", "lift.layout.json", "lift.mcap", "lift.trj", "plots"]);
+    assert_eq!(names(&out.join("plots")).len(), 8);
+}
+
+/// The sorted entries of a folder.
+fn names(dir: &Path) -> Vec<String> {
+    let mut n: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    n.sort();
+    n
+}
+
+#[test]
+fn lift_writes_a_foxglove_log_layout_and_figures_unless_told_not_to() {
+    let out = scratch("lift-viz");
+    let dir = out.to_str().unwrap();
+    let o = m16ib(&["lift", "--time", "1", "--dt", "0.05", "--height", "0.02", "--out", dir]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mcap = std::fs::read(out.join("lift.mcap")).unwrap();
+    assert!(mcap.starts_with(b"\x89MCAP0\r\n") && mcap.ends_with(b"\x89MCAP0\r\n"));
+    let layout = std::fs::read_to_string(out.join("lift.layout.json")).unwrap();
+    assert!(layout.contains("\"configById\"") && layout.contains("/joint_states.joints[1].effort"));
+    for f in names(&out.join("plots")) {
+        assert!(f.ends_with(".png"), "{f}");
+        assert!(std::fs::read(out.join("plots").join(&f)).unwrap().starts_with(b"\x89PNG"));
+    }
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("lift.mcap") && stdout.contains("fig12_joint_torques.png"), "{stdout}");
+
+    let bare = scratch("lift-no-viz");
+    let o = m16ib(&["lift", "--time", "1", "--dt", "0.05", "--no-mcap", "--no-plots", "--out", bare.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(names(&bare), ["lift.csv", "lift.trj"]);
+
+    let only_plots = scratch("lift-no-mcap");
+    let o = m16ib(&["lift", "--time", "1", "--dt", "0.05", "--no-mcap", "--out", only_plots.to_str().unwrap()]);
+    assert!(o.status.success());
+    assert_eq!(names(&only_plots), ["lift.csv", "lift.trj", "plots"]);
+
+    let only_mcap = scratch("lift-no-plots");
+    let o = m16ib(&["lift", "--time", "1", "--dt", "0.05", "--no-plots", "--out", only_mcap.to_str().unwrap()]);
+    assert!(o.status.success());
+    assert_eq!(names(&only_mcap), ["lift.csv", "lift.layout.json", "lift.mcap", "lift.trj"]);
 }
 
 #[test]
@@ -124,5 +164,6 @@ fn a_failed_run_keeps_earlier_outputs_intact() {
     let o = m16ib(&["lift", "--height", "5", "--out", dir]);
     assert!(!o.status.success());
     assert_eq!(std::fs::read(out.join("lift.trj")).unwrap(), before);
-    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 2);
+    assert_eq!(names(&out), ["lift.csv", "lift.layout.json", "lift.mcap", "lift.trj", "plots"]);
+    assert_eq!(names(&out.join("plots")).len(), 8);
 }
