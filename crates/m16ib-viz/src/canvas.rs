@@ -77,17 +77,22 @@ pub struct Canvas {
     height: usize,
     px: Vec<u8>,
     mask: Vec<f32>,
+    /// Indices of the pixels with a non-zero mask, to composite and clear.
+    touched: Vec<usize>,
     clip: [f64; 4],
 }
 
 impl Canvas {
     /// A `width` × `height` canvas filled with `background`.
     pub fn new(width: usize, height: usize, background: Rgb) -> Canvas {
-        let mut px = Vec::with_capacity(width * height * 3);
-        for _ in 0..width * height {
-            px.extend_from_slice(&background);
+        Canvas {
+            width,
+            height,
+            px: background.repeat(width * height),
+            mask: vec![0.0; width * height],
+            touched: Vec::new(),
+            clip: [0.0, 0.0, width as f64, height as f64],
         }
-        Canvas { width, height, px, mask: vec![0.0; width * height], clip: [0.0, 0.0, width as f64, height as f64] }
     }
 
     /// Width in pixels.
@@ -141,8 +146,8 @@ impl Canvas {
         self.polyline(&pts, 1.0, c, &[]);
     }
 
-    /// Adds the coverage of one segment to the mask; returns its pixel box.
-    fn cover_segment(&mut self, a: (f64, f64), b: (f64, f64), half: f64, bbox: &mut [usize; 4]) {
+    /// Adds the coverage of one segment to the mask.
+    fn cover_segment(&mut self, a: (f64, f64), b: (f64, f64), half: f64) {
         let r = half + 1.0;
         let [cx0, cy0, cx1, cy1] = self.clip;
         let x0 = (a.0.min(b.0) - r).max(cx0).floor().max(0.0) as usize;
@@ -167,55 +172,49 @@ impl Canvas {
                 let t = if len2 > 0.0 { (((px - a.0) * dx + (py - a.1) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
                 let (ex, ey) = (px - (a.0 + t * dx), py - (a.1 + t * dy));
                 let cov = (half + 0.5 - (ex * ex + ey * ey).sqrt()).clamp(0.0, 1.0) as f32;
-                let m = &mut self.mask[j * self.width + i];
-                if cov > *m {
-                    *m = cov;
-                }
-            }
-        }
-        *bbox = [bbox[0].min(x0), bbox[1].min(y0), bbox[2].max(x1), bbox[3].max(y1)];
-    }
-
-    /// Blends `c` through the mask inside `bbox` and clears it there.
-    fn composite(&mut self, bbox: [usize; 4], c: Rgb) {
-        for j in bbox[1]..bbox[3] {
-            for i in bbox[0]..bbox[2] {
                 let k = j * self.width + i;
                 let m = self.mask[k];
-                if m > 0.0 {
-                    self.mask[k] = 0.0;
-                    self.blend(i, j, c, m);
+                if cov > m {
+                    if m == 0.0 {
+                        self.touched.push(k);
+                    }
+                    self.mask[k] = cov;
                 }
             }
         }
+    }
+
+    /// Blends `c` through the mask wherever it is set, and clears it.
+    fn composite(&mut self, c: Rgb) {
+        let touched = std::mem::take(&mut self.touched);
+        for &k in &touched {
+            let m = std::mem::replace(&mut self.mask[k], 0.0);
+            self.blend(k % self.width, k / self.width, c, m);
+        }
+        self.touched = touched;
+        self.touched.clear();
     }
 
     /// A polyline of `width` pixels; `dash` alternates on and off lengths in
     /// pixels along the line (empty: solid). Non-finite points break the line.
     pub fn polyline(&mut self, pts: &[(f64, f64)], width: f64, c: Rgb, dash: &[f64]) {
-        let mut bbox = [usize::MAX, usize::MAX, 0, 0];
         for run in pts.split(|p| !(p.0.is_finite() && p.1.is_finite())) {
             for piece in dashes(run, dash) {
                 if piece.len() == 1 {
-                    self.cover_segment(piece[0], piece[0], 0.5 * width, &mut bbox);
+                    self.cover_segment(piece[0], piece[0], 0.5 * width);
                 }
                 for s in piece.windows(2) {
-                    self.cover_segment(s[0], s[1], 0.5 * width, &mut bbox);
+                    self.cover_segment(s[0], s[1], 0.5 * width);
                 }
             }
         }
-        if bbox[0] < bbox[2] {
-            self.composite(bbox, c);
-        }
+        self.composite(c);
     }
 
     /// A filled disc of radius `r` centred on (x, y).
     pub fn disc(&mut self, x: f64, y: f64, r: f64, c: Rgb) {
-        let mut bbox = [usize::MAX, usize::MAX, 0, 0];
-        self.cover_segment((x, y), (x, y), r, &mut bbox);
-        if bbox[0] < bbox[2] {
-            self.composite(bbox, c);
-        }
+        self.cover_segment((x, y), (x, y), r);
+        self.composite(c);
     }
 
     /// The size in pixels of `s` in `font`.
@@ -280,7 +279,7 @@ impl Canvas {
         let mut enc = png::Encoder::new(&mut out, self.width as u32, self.height as u32);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Balanced);
+        enc.set_compression(png::Compression::Fast);
         let mut w = enc.write_header().map_err(err)?;
         w.write_image_data(&self.px).map_err(err)?;
         w.finish().map_err(err)?;

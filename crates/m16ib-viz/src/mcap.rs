@@ -78,6 +78,10 @@ pub fn log_time(start_ns: u64, t: f64) -> u64 {
     start_ns + (t * 1e9).round() as u64
 }
 
+fn enc(v: &Value) -> Result<Vec<u8>> {
+    serde_json::to_vec(v).map_err(encode_err)
+}
+
 fn stamp(ns: u64) -> Value {
     json!({ "sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000 })
 }
@@ -264,16 +268,20 @@ pub fn mcap_bytes(robot: &Robot, traj: &Trajectory, opts: &McapOptions) -> Resul
 
     let ee: Vec<_> = (0..traj.len()).map(|k| end_effector(robot, &traj.q[k], &traj.qd[k], &traj.qdd[k])).collect();
     let path: Vec<Vector3<f64>> = ee.iter().map(|e| e.pose.translation.vector).collect();
+    // The scene differs between re-publications only in its timestamps: serialise it once
+    // with a sentinel time no real stamp can equal, and splice each message's time in.
+    let sentinel = serde_json::to_string(&stamp(u64::MAX)).map_err(encode_err)?;
+    let scene_text = serde_json::to_string(&scene(robot, u64::MAX, &path)).map_err(encode_err)?;
+    let scene_parts: Vec<&str> = scene_text.split(sentinel.as_str()).collect();
     let mut seq = 0u32;
     let mut next_scene = 0.0;
     for k in 0..traj.len() {
         let t = traj.t[k];
         let ns = log_time(opts.start_ns, t);
-        let mut write = |channel_id: u16, msg: &Value| -> Result<()> {
-            let data = serde_json::to_vec(msg).map_err(encode_err)?;
+        let mut write = |channel_id: u16, data: &[u8]| -> Result<()> {
             seq += 1;
             let header = mcap::records::MessageHeader { channel_id, sequence: seq, log_time: ns, publish_time: ns };
-            w.write_to_known_channel(&header, &data).map_err(encode_err)
+            w.write_to_known_channel(&header, data).map_err(encode_err)
         };
 
         let joints: Vec<Value> = (0..NJ)
@@ -287,7 +295,7 @@ pub fn mcap_bytes(robot: &Robot, traj: &Trajectory, opts: &McapOptions) -> Resul
                 })
             })
             .collect();
-        write(ch_joints, &json!({ "timestamp": stamp(ns), "joints": joints }))?;
+        write(ch_joints, &enc(&json!({ "timestamp": stamp(ns), "joints": joints }))?)?;
 
         let local = local_transforms(robot, &traj.q[k]);
         let transforms: Vec<Value> = (0..=NJ)
@@ -301,18 +309,21 @@ pub fn mcap_bytes(robot: &Robot, traj: &Trajectory, opts: &McapOptions) -> Resul
                 })
             })
             .collect();
-        write(ch_tf, &json!({ "transforms": transforms }))?;
+        write(ch_tf, &enc(&json!({ "transforms": transforms }))?)?;
 
         if k == 0 || t >= next_scene - 1e-9 * opts.scene_period {
-            write(ch_scene, &scene(robot, ns, &path))?;
+            write(ch_scene, scene_parts.join(&serde_json::to_string(&stamp(ns)).map_err(encode_err)?).as_bytes())?;
             next_scene = t + opts.scene_period;
         }
 
         let e = &ee[k];
-        write(ch_pose, &json!({ "timestamp": stamp(ns), "frame_id": FRAME_NAMES[0], "pose": pose_json(&e.pose) }))?;
+        write(
+            ch_pose,
+            &enc(&json!({ "timestamp": stamp(ns), "frame_id": FRAME_NAMES[0], "pose": pose_json(&e.pose) }))?,
+        )?;
         write(
             ch_ee,
-            &json!({
+            &enc(&json!({
                 "timestamp": stamp(ns),
                 "frame_id": FRAME_NAMES[0],
                 "position": xyz(&e.pose.translation.vector),
@@ -320,7 +331,7 @@ pub fn mcap_bytes(robot: &Robot, traj: &Trajectory, opts: &McapOptions) -> Resul
                 "acceleration": xyz(&e.acceleration),
                 "angular_velocity": xyz(&e.angular_velocity),
                 "angular_acceleration": xyz(&e.angular_acceleration)
-            }),
+            }))?,
         )?;
 
         let wr = wrenches(robot, &traj.q[k], &members_at(robot, traj, k));
@@ -330,7 +341,7 @@ pub fn mcap_bytes(robot: &Robot, traj: &Trajectory, opts: &McapOptions) -> Resul
                 json!({ "name": name, "origin_frame_id": origin, "force": xyz(&wr[i].force), "moment": xyz(&wr[i].moment) })
             })
             .collect();
-        write(ch_wrench, &json!({ "timestamp": stamp(ns), "frame_id": FRAME_NAMES[0], "wrenches": items }))?;
+        write(ch_wrench, &enc(&json!({ "timestamp": stamp(ns), "frame_id": FRAME_NAMES[0], "wrenches": items }))?)?;
     }
     w.finish().map_err(encode_err)?;
     Ok(w.into_inner().into_inner())
