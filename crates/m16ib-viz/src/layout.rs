@@ -63,8 +63,7 @@ pub fn layout() -> Value {
                 "transforms": { "showLabel": true, "axisScale": 0.6 },
                 "topics": {
                     (topics::SCENE): { "visible": true },
-                    (topics::END_EFFECTOR_POSE): { "visible": true },
-                    (topics::TF): { "visible": true }
+                    (topics::END_EFFECTOR_POSE): { "visible": true }
                 },
                 "layers": {
                     "grid": {
@@ -73,11 +72,10 @@ pub fn layout() -> Value {
                         "label": "Grid",
                         "instanceId": "grid",
                         "layerId": "foxglove.Grid",
-                        "frameId": "base_link",
                         "size": 4,
                         "divisions": 40,
                         "lineWidth": 1,
-                        "color": "#248eff80",
+                        "color": "#248eff",
                         "position": [0, 0, 0],
                         "rotation": [0, 0, 0],
                         "order": 1
