@@ -138,8 +138,9 @@ fn time_chart(title: &str, subtitle: &str, y_label: &str, t: &[f64], series: &[S
     let [l, top, r, bot] = PLOT_AREA;
     heading(&mut c, title, subtitle, l, r);
 
-    let t_end = t.last().copied().unwrap_or(1.0).max(t[0]).max(1e-9);
-    let (xlo, xhi) = (t[0].min(0.0), t_end);
+    let xlo = t[0].min(0.0);
+    let t_end = t[t.len() - 1];
+    let xhi = if t_end - xlo > 1e-9 { t_end } else { xlo + 1.0 }; // one sample at t = 0: a 1 s axis
     let (xstep, xdec) = nice_step(xhi - xlo, 10.0);
     let (ymin, ymax) = series
         .iter()

@@ -144,3 +144,23 @@ fn write_plots_writes_every_figure_and_nothing_else() {
     }
     assert!(write_plots(&dir, &robot, &Trajectory::default()).is_err());
 }
+
+#[test]
+fn a_single_sample_still_draws() {
+    let robot = Robot::m16ib(2.0);
+    let full = lift(&robot, &LiftSpec::default()).unwrap();
+    let one = Trajectory {
+        dt: full.dt,
+        t: vec![0.0],
+        q: vec![full.q[0]],
+        qd: vec![full.qd[0]],
+        qdd: vec![full.qdd[0]],
+        tau: vec![full.tau[0]],
+        ..Default::default()
+    };
+    for f in figures(&robot, &one).unwrap() {
+        let img = decode(&f);
+        assert_eq!((img.w, img.h), (WIDTH, HEIGHT));
+    }
+    assert_eq!(m16ib_viz::mcap_bytes(&robot, &one, &Default::default()).unwrap()[..8], *b"\x89MCAP0\r\n");
+}
