@@ -94,6 +94,12 @@ pub struct LiftArgs {
     pub out: PathBuf,
     #[command(flatten)]
     pub limits: LimitsArgs,
+    /// Do not write lift.mcap and lift.layout.json (the Foxglove log and layout).
+    #[arg(long)]
+    pub no_mcap: bool,
+    /// Do not write the PNG figures in plots/.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 /// `--rates` choices.

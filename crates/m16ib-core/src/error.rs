@@ -60,6 +60,10 @@ pub enum Error {
     /// parsed without a file. Displayed as `FILE:LINE: reason`.
     #[error("{}:{line}: {reason}", path.as_deref().map_or("<input>".into(), |p| p.display().to_string()))]
     Parse { path: Option<PathBuf>, line: usize, reason: String },
+    /// An output could not be encoded; `format` names it ("MCAP", "PNG", …)
+    /// and `reason` is the encoder's own message.
+    #[error("cannot encode the {format} output: {reason}")]
+    Encode { format: &'static str, reason: String },
 }
 
 impl Error {

@@ -96,12 +96,10 @@ pub fn lift(robot: &Robot, spec: &LiftSpec) -> Result<Trajectory> {
     traj.tau.reserve(n);
     for k in 0..n {
         let (q, qd, qdd) = (&traj.q[k], &traj.qd[k], &traj.qdd[k]);
+        // τ always from the fast recursion, so that it does not depend on `keep_members`.
+        traj.tau.push(robot.rnea(q, qd, qdd));
         if spec.keep_members {
-            let d = inverse_dynamics(robot, q, qd, qdd);
-            traj.tau.push(d.tau);
-            traj.members.push(d.members);
-        } else {
-            traj.tau.push(robot.rnea(q, qd, qdd));
+            traj.members.push(inverse_dynamics(robot, q, qd, qdd).members);
         }
     }
     Ok(traj)
