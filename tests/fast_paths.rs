@@ -19,14 +19,14 @@ fn robots() -> Vec<Robot> {
     .unwrap();
     // Other twists and a link 5 with mass off its axis exercise the general code.
     let base = Robot::m16ib(2.0);
-    let mut dh = *base.dh();
+    let mut dh = *base.dh().unwrap();
     for (row, alpha) in dh.iter_mut().zip([0.3, -1.1, 2.0, 0.0, 0.7, -0.2]) {
         row.alpha = alpha;
     }
     let mut links: [m16ib_core::Inertial; 6] = std::array::from_fn(|i| base.members()[i]);
     links[4].rho = Vector3::new(0.01, 0.02, -0.03);
     let skew = Robot::from_dh(dh, base.limits(), links, base.payload(), base.gravity()).unwrap();
-    let offset = Robot::from_dh(*base.dh(), base.limits(), links, payload, base.gravity()).unwrap();
+    let offset = Robot::from_dh(*base.dh().unwrap(), base.limits(), links, payload, base.gravity()).unwrap();
     assert!(Robot::m16ib(2.0).with_payload(payload).rnea_is_specialised());
     assert!(!skew.rnea_is_specialised() && !offset.rnea_is_specialised());
     vec![base.clone(), Robot::m16ib(0.0), base.with_payload(payload), skew, offset]
@@ -57,7 +57,7 @@ fn fk_frames_equal_the_product_of_dh_transforms() {
         let mut f = Pose::identity();
         let fast = frames(&robot, &q);
         for i in 0..6 {
-            let (qi, ai) = robot.dh()[i].transform(q[i]);
+            let (qi, ai) = robot.dh().unwrap()[i].transform(q[i]);
             f *= pose(qi, ai);
             let d = fast[i + 1].to_homogeneous() - f.to_homogeneous();
             assert!(d.amax() < 1e-14, "frame {}: {}", i + 2, d.amax());

@@ -54,6 +54,20 @@ pub enum Error {
     /// says which ("write", "create the folder", …).
     #[error("cannot {action} {}: {source}", path.display())]
     Io { action: &'static str, path: PathBuf, source: std::io::Error },
+
+    /// A URDF robot description that m16ib cannot use. `file` is its path
+    /// (`None` for a string), `element` the link or joint at fault (`joint
+    /// 'joint_3'`, or `XML`, `chain` for the whole file) and `problem` what is wrong.
+    #[error("URDF {}: {element}: {problem}", file.as_ref().map_or("(string)".into(), |p| p.display().to_string()))]
+    Urdf { file: Option<PathBuf>, element: String, problem: String },
+
+    /// Dynamics were asked of a robot whose moving links have no inertial data.
+    #[error(
+        "robot '{robot}' has no <inertial> data for {}: dynamics need the mass, centre of mass and \
+         inertia of every moving link (kinematics work without them)",
+        links.iter().map(|l| format!("'{l}'")).collect::<Vec<_>>().join(", ")
+    )]
+    MissingInertia { robot: String, links: Vec<String> },
 }
 
 impl Error {

@@ -9,7 +9,8 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`robot`] | the immutable model: DH rows, ranges, speeds, inertial data, payload |
+//! | [`robot`] | the immutable model: chain, ranges, speeds, inertial data, payload, names |
+//! | [`kinematics`] | the chain F_{i+1} = F_i Rz(θ_i) M_i: DH rows or general placements |
 //! | [`dh`] | the DH transform T_i of one member |
 //! | [`fk`] | the frames F_1 … F_7 |
 //! | [`jacobian`] | the geometric Jacobian and J̇θ̇ |
@@ -37,6 +38,7 @@ pub mod error;
 pub mod fk;
 pub mod ik;
 pub mod jacobian;
+pub mod kinematics;
 pub mod lift;
 pub mod output;
 pub mod path;
@@ -51,7 +53,8 @@ pub mod trj;
 
 pub use error::{Error, Result};
 pub use fk::Pose;
-pub use robot::{Inertial, JointLimits, Payload, Robot};
+pub use kinematics::Kinematics;
+pub use robot::{Inertial, JointLimits, Names, Payload, Robot};
 pub use trajectory::Trajectory;
 
 use nalgebra::{Matrix6, Vector6};

@@ -48,7 +48,9 @@ impl Default for LiftSpec {
     }
 }
 
-/// Plans the lift and computes its torques.
+/// Plans the lift and computes its torques. Fails first, with
+/// [`Error::MissingInertia`], for a robot without inertial data
+/// ([`Robot::check_dynamics`]).
 ///
 /// ```
 /// use m16ib_core::{lift::{lift, LiftSpec}, Robot};
@@ -56,6 +58,7 @@ impl Default for LiftSpec {
 /// assert_eq!(traj.len(), 251);
 /// ```
 pub fn lift(robot: &Robot, spec: &LiftSpec) -> Result<Trajectory> {
+    robot.check_dynamics()?;
     let path = &spec.path;
     path.validate()?;
     spec.ik.validate()?;

@@ -12,6 +12,11 @@
 //! Gravity enters as the base acceleration c̈_0 = −g = [0, 0, +9.81] m/s²
 //! (the Annex's `cdotdot_zero = [0 0 -9.81]` flips it: NOTES.md item 2), and
 //! eq. (10) is applied as printed (not the Annex's version: NOTES.md item 3).
+//!
+//! Any chain of [`crate::kinematics::Kinematics`] works: Q_i and a_i come
+//! from T_i = Rz(θ_i) M_i, and where F_1 is not the base frame (a URDF
+//! chain) c̈_0 = −g and δ_0 (from the base origin to O_1) are expressed in
+//! F_1; F_1 and σ_1 are then in F_1 too.
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
@@ -49,7 +54,7 @@ pub struct Dynamics {
 #[inline]
 fn member_transform(robot: &Robot, q: &Vector6<f64>, i: usize) -> (Matrix3<f64>, Vector3<f64>) {
     if i <= NJ {
-        robot.dh[i - 1].transform(q[i - 1])
+        robot.kin.transform(i - 1, q[i - 1])
     } else {
         (Matrix3::identity(), Vector3::zeros())
     }
@@ -63,9 +68,12 @@ pub fn inverse_dynamics(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, qdd:
 
     // Outward recursion, i = 1 … 7. "prev" holds member i−1 (member 0 is the base).
     let (mut w, mut wd) = (Vector3::zeros(), Vector3::zeros()); // ω_0, ω̇_0
+                                                                // The base frame seen from F_1 (the identity for a DH chain): B = (R_B, p_B).
+    let base = robot.kin.base();
+    let r_bt = base.rotation.matrix().transpose();
     let (mut c, mut cd) = (Vector3::zeros(), Vector3::zeros()); // c_0, ċ_0
-    let mut cdd = -robot.gravity; // c̈_0 = −g
-    let mut delta = Vector3::zeros(); // δ_0
+    let mut cdd = r_bt * -robot.gravity; // c̈_0 = −g, in F_1
+    let mut delta = r_bt * base.translation.vector; // δ_0: from the base origin to O_1, in F_1
     for i in 1..=NM {
         let (qi, ai) = member_transform(robot, q, i);
         qa[i - 1] = (qi, ai);

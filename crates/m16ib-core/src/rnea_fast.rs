@@ -12,22 +12,27 @@
 //!   σ = I_O ω̇ + ω × I_O ω + mρ × Q_iᵀa_i + r_i × F_{i+1} + σ_{i+1}
 //!   (eqs. 12–17 with the centre-of-mass terms expanded);
 //! - Q_i = Rz(θ_i) Rx(α_i) is applied as a planar rotation and, for the
-//!   twists 0 and ±90° of the M-16iB, a signed permutation;
+//!   twists 0 and ±90° of the M-16iB, a signed permutation; for a general
+//!   chain (T_i = Rz(θ_i) M_i, [`crate::kinematics`]) Rx(α_i) becomes the
+//!   rotation R_i of M_i, r_i = R_iᵀ p_i, and a_1 = −g is taken into F_1;
 //! - the six sines and cosines at once ([`sin_cos6`]), no allocation.
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 use std::f64::consts::FRAC_PI_2;
 
+use crate::kinematics::Kinematics;
 use crate::robot::{Robot, NJ};
 use crate::trig::sin_cos6;
 
-/// Rx(α) as the permutation it is for the usual twists.
+/// Rx(α) as the permutation it is for the usual twists; `Matrix` is the
+/// rotation of a general placement M_i.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Twist {
     Zero,
     PlusHalfPi,
     MinusHalfPi,
     General { s: f64, c: f64 },
+    Matrix(Matrix3<f64>),
 }
 
 impl Twist {
@@ -52,6 +57,7 @@ impl Twist {
             Twist::PlusHalfPi => Vector3::new(v.x, v.z, -v.y),
             Twist::MinusHalfPi => Vector3::new(v.x, -v.z, v.y),
             Twist::General { s, c } => Vector3::new(v.x, c * v.y + s * v.z, -s * v.y + c * v.z),
+            Twist::Matrix(r) => r.tr_mul(&v),
         }
     }
 
@@ -63,6 +69,7 @@ impl Twist {
             Twist::PlusHalfPi => Vector3::new(v.x, -v.z, v.y),
             Twist::MinusHalfPi => Vector3::new(v.x, v.z, -v.y),
             Twist::General { s, c } => Vector3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z),
+            Twist::Matrix(r) => r * v,
         }
     }
 }
@@ -218,9 +225,16 @@ impl DhDynamics {
     /// Folds `robot`'s constants (the payload into link 6).
     pub fn new(robot: &Robot) -> DhDynamics {
         let bodies = std::array::from_fn(|i| {
-            let row = robot.dh[i];
-            let twist = Twist::new(row.alpha);
-            let r = twist.rot_t(Vector3::new(row.a, 0.0, row.b));
+            let (twist, r) = match &robot.kin {
+                Kinematics::Dh(dh) => {
+                    let twist = Twist::new(dh[i].alpha);
+                    (twist, twist.rot_t(Vector3::new(dh[i].a, 0.0, dh[i].b)))
+                }
+                Kinematics::Chain { placements, .. } => {
+                    let twist = Twist::Matrix(*placements[i].rotation.matrix());
+                    (twist, twist.rot_t(placements[i].translation.vector))
+                }
+            };
             let link = robot.members[i];
             let mut mass = link.mass;
             let mut m_rho = link.mass * link.rho;
@@ -237,13 +251,13 @@ impl DhDynamics {
                 Twist::Zero => 0,
                 Twist::PlusHalfPi => 1,
                 Twist::MinusHalfPi => 2,
-                Twist::General { .. } => 3,
+                Twist::General { .. } | Twist::Matrix(_) => 3,
             };
             let i_code = mask(&Vector3::new(i_o[(0, 1)], i_o[(0, 2)], i_o[(1, 2)]));
             let code = twist_code | mask(&r) << 2 | mask(&m_rho) << 5 | i_code << 8;
             Body { twist, r, mass, m_rho, i_o, code }
         });
-        DhDynamics { bodies, a_base: -robot.gravity }
+        DhDynamics { bodies, a_base: robot.kin.base().rotation.matrix().tr_mul(&-robot.gravity) }
     }
 
     /// Motor torques τ (N·m): equal to [`crate::rnea::rnea`] to rounding.

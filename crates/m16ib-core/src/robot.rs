@@ -1,11 +1,15 @@
-//! The immutable robot model: DH chain, joint ranges and speeds, link
-//! inertial data and the payload. Algorithms take a `&Robot` and keep no
-//! state in it (Pinocchio's Model/Data split).
+//! The immutable robot model: its kinematic chain (the report's DH rows or
+//! a general chain read from a URDF, [`Kinematics`]), joint ranges and
+//! speeds, link inertial data, the payload and the names of its frames.
+//! Algorithms take a `&Robot` and keep no state in it (Pinocchio's
+//! Model/Data split).
 
 use nalgebra::{Matrix3, Vector3};
 
 use crate::dh::DhRow;
 use crate::error::{Error, Result};
+use crate::fk::Pose;
+use crate::kinematics::Kinematics;
 use crate::rnea_fast::DhDynamics;
 
 /// Number of joints.
@@ -64,21 +68,60 @@ impl Payload {
     }
 }
 
-/// A six-joint serial arm in the report's DH convention, with its dynamics
-/// data and a payload. Immutable: build one with [`Robot::m16ib`] or
-/// [`Robot::from_dh`], read it through the accessors, and derive variants
-/// with [`Robot::with_payload`].
+/// A six-joint serial arm with its dynamics data and a payload: the report's
+/// DH chain or any chain of six revolute joints (see [`Kinematics`]).
+/// Immutable: build one with [`Robot::m16ib`], [`Robot::from_dh`],
+/// [`Robot::from_chain`] or a URDF, read it through the
+/// accessors, and derive variants with [`Robot::with_payload`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
-    pub(crate) dh: [DhRow; NJ],
+    pub(crate) kin: Kinematics,
     pub(crate) q_min: [f64; NJ],
     pub(crate) q_max: [f64; NJ],
     pub(crate) qd_max: [f64; NJ],
     pub(crate) members: [Inertial; NM],
     pub(crate) gravity: Vector3<f64>,
+    pub(crate) names: Names,
+    /// Joints without a range of their own (URDF `continuous`).
+    pub(crate) continuous: [bool; NJ],
+    /// Links whose body has no inertial data (see [`Robot::check_dynamics`]).
+    pub(crate) lacking_inertia: Vec<String>,
     /// The constants of the fast recursion, derived from the above.
     pub(crate) fast: DhDynamics,
 }
+
+/// The names of a robot's frames and joints, as a URDF spells them.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Names {
+    /// The robot's name.
+    pub robot: String,
+    /// The base link (the base frame).
+    pub base: String,
+    /// The links moved by joints 1 … 6.
+    pub links: [String; NJ],
+    /// The tip link, whose frame is F_7.
+    pub tip: String,
+    /// Joints 1 … 6.
+    pub joints: [String; NJ],
+}
+
+impl Default for Names {
+    /// ROS-Industrial's names: `base_link`, `link_1` … `link_6`, `tool0`, `joint_1` … `joint_6`.
+    fn default() -> Self {
+        Names {
+            robot: "m16ib".into(),
+            base: "base_link".into(),
+            links: std::array::from_fn(|i| format!("link_{}", i + 1)),
+            tip: "tool0".into(),
+            joints: std::array::from_fn(|i| format!("joint_{}", i + 1)),
+        }
+    }
+}
+
+/// The range given to a `continuous` joint: two turns either way, wide
+/// enough never to bind, finite so that the IK's mid-range θ̄ and weights
+/// 1/(θ_max − θ_min)² stay defined.
+pub const CONTINUOUS_RANGE: f64 = 4.0 * std::f64::consts::PI;
 
 /// The joint limits of a [`Robot`] (rad, rad/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -134,14 +177,14 @@ impl Robot {
             inertia: Matrix3::from_diagonal(&Vector3::from(i)),
         };
         Robot::assemble(
-            [
+            Kinematics::Dh([
                 dh(0.15, 0.525, -FRAC_PI_2),
                 dh(0.77, 0.0, 0.0),
                 dh(0.10, 0.0, FRAC_PI_2),
                 dh(0.0, 0.74, -FRAC_PI_2),
                 dh(0.0, 0.0, FRAC_PI_2),
                 dh(0.0, 0.10, 0.0),
-            ],
+            ]),
             JointLimits {
                 q_min: range_deg.map(|d: f64| -d.to_radians()),
                 q_max: range_deg.map(|d: f64| d.to_radians()),
@@ -160,36 +203,25 @@ impl Robot {
         )
     }
 
-    fn assemble(dh: [DhRow; NJ], limits: JointLimits, members: [Inertial; NM], gravity: Vector3<f64>) -> Robot {
+    fn assemble(kin: Kinematics, limits: JointLimits, members: [Inertial; NM], gravity: Vector3<f64>) -> Robot {
         let mut robot = Robot {
-            dh,
+            kin,
             q_min: limits.q_min,
             q_max: limits.q_max,
             qd_max: limits.qd_max,
             members,
             gravity,
+            names: Names::default(),
+            continuous: [false; NJ],
+            lacking_inertia: Vec::new(),
             fast: DhDynamics::placeholder(),
         };
         robot.fast = DhDynamics::new(&robot);
         robot
     }
 
-    /// Any six-joint arm in the report's DH convention: its DH rows, joint
-    /// limits, links 1…6 (ρ_i and I_i in F_{i+1}), payload and gravity (base frame).
-    /// Every number must be finite, θ_min < θ_max, speeds and masses ≥ 0,
-    /// inertias symmetric; the error names the first offending value.
-    pub fn from_dh(
-        dh: [DhRow; NJ],
-        limits: JointLimits,
-        links: [Inertial; NJ],
-        payload: Payload,
-        gravity: Vector3<f64>,
-    ) -> Result<Robot> {
-        for (i, row) in dh.iter().enumerate() {
-            if ![row.a, row.b, row.alpha].iter().all(|x| x.is_finite()) {
-                return Err(Error::invalid("dh", format!("row {}: {row:?}", i + 1), "must be finite"));
-            }
-        }
+    /// Checks the limits, links, payload and gravity of [`Robot::from_dh`] and [`Robot::from_chain`].
+    fn validate(limits: &JointLimits, links: &[Inertial; NJ], payload: &Payload, gravity: &Vector3<f64>) -> Result<()> {
         for i in 0..NJ {
             let (lo, hi, v) = (limits.q_min[i], limits.q_max[i], limits.qd_max[i]);
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
@@ -199,8 +231,12 @@ impl Robot {
                     "needs finite θ_min < θ_max",
                 ));
             }
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::invalid("joint speed", format!("joint {}: {v}", i + 1), "must be finite and > 0"));
+            if !(v > 0.0) {
+                return Err(Error::invalid(
+                    "joint speed",
+                    format!("joint {}: {v}", i + 1),
+                    "must be > 0 (+∞: no limit)",
+                ));
             }
             let l = &links[i];
             Payload::new(l.mass, l.rho, l.inertia).map_err(|e| match e {
@@ -214,21 +250,126 @@ impl Robot {
         if !gravity.iter().all(|x| x.is_finite()) {
             return Err(Error::invalid("gravity", format!("{:?}", gravity.as_slice()), "must be finite"));
         }
+        Ok(())
+    }
+
+    /// Any six-joint arm in the report's DH convention: its DH rows, joint
+    /// limits, links 1…6 (ρ_i and I_i in F_{i+1}), payload and gravity (base frame).
+    /// Every number must be finite (a speed may be +∞: no limit), θ_min < θ_max,
+    /// speeds > 0, masses ≥ 0, inertias symmetric; the error names the first offending value.
+    pub fn from_dh(
+        dh: [DhRow; NJ],
+        limits: JointLimits,
+        links: [Inertial; NJ],
+        payload: Payload,
+        gravity: Vector3<f64>,
+    ) -> Result<Robot> {
+        for (i, row) in dh.iter().enumerate() {
+            if ![row.a, row.b, row.alpha].iter().all(|x| x.is_finite()) {
+                return Err(Error::invalid("dh", format!("row {}: {row:?}", i + 1), "must be finite"));
+            }
+        }
+        Self::validate(&limits, &links, &payload, &gravity)?;
         let mut members = [payload.inertial(); NM];
         members[..NJ].copy_from_slice(&links);
-        Ok(Robot::assemble(dh, limits, members, gravity))
+        Ok(Robot::assemble(Kinematics::Dh(dh), limits, members, gravity))
+    }
+
+    /// Any serial arm of six revolute joints in the form of [`Kinematics::Chain`]:
+    /// F_1 at `base` in the base frame, F_{i+1} = F_i Rz(θ_i) M_i with M_i =
+    /// `placements[i]`; links 1…6 with ρ_i and I_i in F_{i+1}; the payload in
+    /// F_7. The checks of [`Robot::from_dh`], and every placement must be
+    /// finite with an orthonormal rotation of determinant +1.
+    pub fn from_chain(
+        base: Pose,
+        placements: [Pose; NJ],
+        limits: JointLimits,
+        links: [Inertial; NJ],
+        payload: Payload,
+        gravity: Vector3<f64>,
+    ) -> Result<Robot> {
+        for (k, p) in std::iter::once(&base).chain(&placements).enumerate() {
+            let r = p.rotation.matrix();
+            let finite = r.iter().chain(p.translation.vector.iter()).all(|x| x.is_finite());
+            if !finite
+                || (r.transpose() * r - Matrix3::identity()).amax() > 1e-9
+                || (r.determinant() - 1.0).abs() > 1e-9
+            {
+                let name = if k == 0 { "base placement".to_string() } else { format!("placement M_{k}") };
+                return Err(Error::invalid(
+                    "placement",
+                    format!("{name}: {p}"),
+                    "must be finite with an orthonormal rotation of determinant +1",
+                ));
+            }
+        }
+        Self::validate(&limits, &links, &payload, &gravity)?;
+        let mut members = [payload.inertial(); NM];
+        members[..NJ].copy_from_slice(&links);
+        Ok(Robot::assemble(Kinematics::Chain { base, placements }, limits, members, gravity))
+    }
+
+    /// The same robot with other names, `continuous` flags and links lacking
+    /// inertial data (set by the URDF reader).
+    pub(crate) fn with_description(
+        mut self,
+        names: Names,
+        continuous: [bool; NJ],
+        lacking_inertia: Vec<String>,
+    ) -> Robot {
+        self.names = names;
+        self.continuous = continuous;
+        self.lacking_inertia = lacking_inertia;
+        self
     }
 
     /// The same robot carrying another payload.
     pub fn with_payload(&self, payload: Payload) -> Robot {
         let mut members = self.members;
         members[NJ] = payload.inertial();
-        Robot::assemble(self.dh, self.limits(), members, self.gravity)
+        Robot::assemble(self.kin.clone(), self.limits(), members, self.gravity).with_description(
+            self.names.clone(),
+            self.continuous,
+            self.lacking_inertia.clone(),
+        )
     }
 
-    /// DH rows of members 1…6.
-    pub fn dh(&self) -> &[DhRow; NJ] {
-        &self.dh
+    /// The kinematic chain: DH rows or general placements.
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kin
+    }
+
+    /// DH rows of members 1…6, for a robot in the report's DH convention
+    /// (`None` for a general chain such as one read from a URDF).
+    pub fn dh(&self) -> Option<&[DhRow; NJ]> {
+        match &self.kin {
+            Kinematics::Dh(dh) => Some(dh),
+            Kinematics::Chain { .. } => None,
+        }
+    }
+
+    /// The names of the robot's frames and joints.
+    pub fn names(&self) -> &Names {
+        &self.names
+    }
+
+    /// Which joints are URDF `continuous` (their range is ±[`CONTINUOUS_RANGE`]).
+    pub fn continuous(&self) -> &[bool; NJ] {
+        &self.continuous
+    }
+
+    /// Checks that every moving body has inertial data, as the dynamics
+    /// ([`Robot::rnea`], [`Robot::inverse_dynamics`], [`crate::lift::lift`])
+    /// need. A robot read from a URDF whose moving links (with whatever is
+    /// rigidly attached to them) have no `<inertial>` element fails, naming
+    /// those links; FK, the Jacobian and IK work for it all the same. For such
+    /// a robot `rnea` computes as if those links had no mass.
+    pub fn check_dynamics(&self) -> Result<()> {
+        if self.lacking_inertia.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::MissingInertia { robot: self.names.robot.clone(), links: self.lacking_inertia.clone() })
+        }
     }
 
     /// Joint ranges and speeds.
