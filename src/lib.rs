@@ -4,6 +4,8 @@
 //! built from forward kinematics alone (no recursion shared with
 //! `m16ib_core::rnea`).
 
+pub mod urdf_reference;
+
 use m16ib_core::robot::{NJ, NM};
 use m16ib_core::{fk, Robot};
 use nalgebra::{Matrix3, Matrix3x6, Matrix6, Vector3, Vector6};

@@ -24,6 +24,8 @@
 //! | [`batch`] | RNEA over many states, on every core |
 //! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
 //! | [`trj`], [`csv`], [`output`] | the report's `.trj` file, the CSV, all-or-nothing writes |
+//! | [`urdf`] | a robot from a URDF (any 6-joint serial arm) |
+//! | [`urdf_export`] | the URDF of a robot, for other tools |
 //! | [`error`] | the one error type |
 //!
 //! Conventions: SI units and radians; frames as in the report (F_i carries
@@ -50,6 +52,8 @@ pub mod summary;
 pub mod trajectory;
 pub mod trig;
 pub mod trj;
+pub mod urdf;
+pub mod urdf_export;
 
 pub use error::{Error, Result};
 pub use fk::Pose;

@@ -71,7 +71,7 @@ impl Payload {
 /// A six-joint serial arm with its dynamics data and a payload: the report's
 /// DH chain or any chain of six revolute joints (see [`Kinematics`]).
 /// Immutable: build one with [`Robot::m16ib`], [`Robot::from_dh`],
-/// [`Robot::from_chain`] or a URDF, read it through the
+/// [`Robot::from_chain`] or [`Robot::from_urdf_str`], read it through the
 /// accessors, and derive variants with [`Robot::with_payload`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {

@@ -1,0 +1,463 @@
+//! A robot from a URDF: any serial arm whose chain from a base link to a tip
+//! link holds exactly six revolute or continuous joints.
+//!
+//! URDF composes, from a parent link frame P to its child link frame L,
+//! L = P · O · R(u, q): the joint's `<origin>` O (xyz, then rpy as
+//! Rz(yaw) Ry(pitch) Rx(roll)) and a rotation by the joint position q about
+//! its unit `<axis>` u. The reader brings the chain to the form of
+//! [`Kinematics::Chain`], F_{i+1} = F_i Rz(θ_i) M_i, by turning each joint
+//! frame with a constant rotation A_i that takes z onto u_i (the identity
+//! when u_i = z): with P̂_i the placement of joint i's frame in link i−1
+//! (the origins of any fixed joints between them folded in) and T_tip that of
+//! the tip link in link 6,
+//!
+//! F_1 = P̂_1 A_1,   M_i = A_iᵀ P̂_{i+1} A_{i+1} (i < 6),   M_6 = A_6ᵀ T_tip,
+//!
+//! and θ_i is the URDF joint position (R(u, θ) = A Rz(θ) Aᵀ). F_7 is the tip
+//! link's frame and the payload sits there.
+//!
+//! Bodies: link i carries everything rigidly attached to it: the links after
+//! fixed joints, mid-chain or in side branches, and side branches behind
+//! movable joints too, locked at their zero position. Their inertials (each
+//! `<inertial>` frame with its full tensor, turned into the link frame) are
+//! lumped by the parallel-axis theorem into one mass, centre of mass and
+//! centroidal inertia, then expressed as the report's ρ_i (from O_i, in
+//! F_{i+1}) and I_i (in F_{i+1} axes). Links attached to the base link stay
+//! with the base, which does not move; links outside the base link's
+//! subtree are ignored.
+//!
+//! Limits: `lower`/`upper` of a revolute joint are its range (an infinite
+//! bound becomes ±[`CONTINUOUS_RANGE`]); a `continuous` joint gets
+//! ±[`CONTINUOUS_RANGE`]; `velocity` is the speed limit, and 0, absent or
+//! infinite means no limit (+∞). `effort` is not read.
+//!
+//! A link whose body has no `<inertial>` element at all loads for kinematics;
+//! [`Robot::check_dynamics`] then names it. Anything else m16ib cannot use
+//! gives [`Error::Urdf`] naming the link or joint and the problem: malformed
+//! XML, an unknown base or tip link, no path between them, a chain of other
+//! than six revolute/continuous joints, a prismatic (planar, floating,
+//! spherical) joint in the chain, a non-finite number, a zero axis, a
+//! negative mass, a revolute joint without lower < upper.
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
+use urdf_rs::JointType;
+
+use crate::error::{Error, Result};
+use crate::fk::Pose;
+use crate::robot::{Inertial, JointLimits, Names, Payload, Robot, CONTINUOUS_RANGE, G, NJ};
+
+impl Robot {
+    /// The robot described by the URDF text `xml`, from `base_link` (default:
+    /// the file's root link) to `tip_link` (default: the leaf behind the most
+    /// revolute/continuous joints, which must be unique), carrying `payload`
+    /// at the tip link's frame. Gravity is 9.81 m/s² along −z of the base link.
+    ///
+    /// ```
+    /// use m16ib_core::{Payload, Robot};
+    /// let xml = m16ib_core::urdf_export::to_urdf_string(&Robot::m16ib(0.0));
+    /// let robot = Robot::from_urdf_str(&xml, None, None, Payload::point(2.0).unwrap()).unwrap();
+    /// assert_eq!(robot.names().tip, "tool0");
+    /// assert!((robot.total_mass() - 111.0).abs() < 1e-12);
+    /// ```
+    pub fn from_urdf_str(
+        xml: &str,
+        base_link: Option<&str>,
+        tip_link: Option<&str>,
+        payload: Payload,
+    ) -> Result<Robot> {
+        load(xml, base_link, tip_link, payload, None)
+    }
+
+    /// [`Robot::from_urdf_str`] of the file at `path`; errors name the file.
+    pub fn from_urdf_file(
+        path: impl AsRef<Path>,
+        base_link: Option<&str>,
+        tip_link: Option<&str>,
+        payload: Payload,
+    ) -> Result<Robot> {
+        let path = path.as_ref();
+        let xml = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            action: "read the URDF",
+            path: path.to_path_buf(),
+            source,
+        })?;
+        load(&xml, base_link, tip_link, payload, Some(path.to_path_buf()))
+    }
+}
+
+/// The rigid transform of an `<origin>`: translation xyz, rotation Rz(y) Ry(p) Rx(r).
+fn origin_pose(o: &urdf_rs::Pose) -> Pose {
+    Pose::from_parts(
+        Translation3::from(Vector3::from(o.xyz.0)),
+        Rotation3::from_euler_angles(o.rpy[0], o.rpy[1], o.rpy[2]),
+    )
+}
+
+/// A rotation A with A z = u (u a unit vector); the identity for u = z.
+fn align_z(u: &Vector3<f64>) -> Rotation3<f64> {
+    Rotation3::rotation_between(&Vector3::z(), u).unwrap_or_else(|| {
+        // u = −z: half a turn about x.
+        Rotation3::from_matrix_unchecked(Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0))
+    })
+}
+
+fn rotation_pose(r: Rotation3<f64>) -> Pose {
+    Pose::from_parts(Translation3::identity(), r)
+}
+
+/// The links with an `<inertial>` element (urdf-rs reads a missing one as zero mass).
+fn links_with_inertial(root: &xml::Element) -> HashSet<String> {
+    let elements = |e: &xml::Element| -> Vec<xml::Element> {
+        e.children
+            .iter()
+            .filter_map(|c| match c {
+                xml::Xml::ElementNode(el) => Some(el.clone()),
+                _ => None,
+            })
+            .collect()
+    };
+    elements(root)
+        .into_iter()
+        .filter(|l| l.name == "link" && elements(l).iter().any(|c| c.name == "inertial"))
+        .filter_map(|l| l.get_attribute("name", None).map(str::to_string))
+        .collect()
+}
+
+struct Reader<'a> {
+    file: Option<PathBuf>,
+    urdf: &'a urdf_rs::Robot,
+}
+
+impl Reader<'_> {
+    fn err(&self, element: impl Into<String>, problem: impl Into<String>) -> Error {
+        Error::Urdf { file: self.file.clone(), element: element.into(), problem: problem.into() }
+    }
+
+    fn joint_err(&self, j: usize, problem: impl Into<String>) -> Error {
+        self.err(format!("joint '{}'", self.urdf.joints[j].name), problem)
+    }
+
+    /// Every number of the file that m16ib reads must be finite, masses ≥ 0, axes non-zero.
+    fn check_numbers(&self) -> Result<()> {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        for (j, joint) in self.urdf.joints.iter().enumerate() {
+            if !finite(&joint.origin.xyz.0) || !finite(&joint.origin.rpy.0) {
+                return Err(self.joint_err(
+                    j,
+                    format!("<origin> xyz {:?} rpy {:?} must be finite", joint.origin.xyz.0, joint.origin.rpy.0),
+                ));
+            }
+            if joint.joint_type != JointType::Fixed {
+                let u = Vector3::from(joint.axis.xyz.0);
+                if !finite(u.as_slice()) || u.norm() == 0.0 {
+                    return Err(self.joint_err(j, format!("<axis> {:?} must be finite and non-zero", u.as_slice())));
+                }
+            }
+            let l = &joint.limit;
+            if [l.lower, l.upper, l.velocity].iter().any(|x| x.is_nan()) || l.velocity < 0.0 {
+                return Err(self.joint_err(
+                    j,
+                    format!(
+                        "<limit> lower {} upper {} velocity {}: must be numbers, velocity ≥ 0",
+                        l.lower, l.upper, l.velocity
+                    ),
+                ));
+            }
+        }
+        for link in &self.urdf.links {
+            let i = &link.inertial;
+            let t = &i.inertia;
+            let numbers = [i.mass.value, t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz];
+            if !finite(&i.origin.xyz.0) || !finite(&i.origin.rpy.0) || !finite(&numbers) {
+                return Err(self.err(
+                    format!("link '{}'", link.name),
+                    format!(
+                        "<inertial> must be finite: origin xyz {:?} rpy {:?}, mass {}, inertia {:?}",
+                        i.origin.xyz.0,
+                        i.origin.rpy.0,
+                        i.mass.value,
+                        &numbers[1..]
+                    ),
+                ));
+            }
+            if i.mass.value < 0.0 {
+                return Err(self.err(format!("link '{}'", link.name), format!("mass {} kg is negative", i.mass.value)));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn load(
+    xml: &str,
+    base_link: Option<&str>,
+    tip_link: Option<&str>,
+    payload: Payload,
+    file: Option<PathBuf>,
+) -> Result<Robot> {
+    let xml_err = |problem: String| Error::Urdf { file: file.clone(), element: "XML".into(), problem };
+    let root: xml::Element = xml.parse().map_err(|e| xml_err(format!("malformed XML: {e}")))?;
+    if root.name != "robot" {
+        return Err(xml_err(format!("the root element is <{}>, not <robot>", root.name)));
+    }
+    let has_inertial = links_with_inertial(&root);
+    let urdf = urdf_rs::read_from_string(xml).map_err(|e| xml_err(format!("not a valid URDF: {e}")))?;
+    let r = Reader { file: file.clone(), urdf: &urdf };
+    r.check_numbers()?;
+
+    // The tree: links by name, the joint above each link, the joints below it.
+    let mut link_index = HashMap::new();
+    for (k, link) in urdf.links.iter().enumerate() {
+        if link_index.insert(link.name.as_str(), k).is_some() {
+            return Err(r.err(format!("link '{}'", link.name), "is defined twice"));
+        }
+    }
+    let mut parent_joint: HashMap<&str, usize> = HashMap::new();
+    let mut child_joints: HashMap<&str, Vec<usize>> = HashMap::new();
+    for (j, joint) in urdf.joints.iter().enumerate() {
+        for (role, name) in [("parent", &joint.parent.link), ("child", &joint.child.link)] {
+            if !link_index.contains_key(name.as_str()) {
+                return Err(r.joint_err(j, format!("its {role} link '{name}' is not defined")));
+            }
+        }
+        if let Some(&other) = parent_joint.get(joint.child.link.as_str()) {
+            return Err(r.err(
+                format!("link '{}'", joint.child.link),
+                format!(
+                    "is the child of two joints, '{}' and '{}': a URDF must be a tree",
+                    urdf.joints[other].name, joint.name
+                ),
+            ));
+        }
+        parent_joint.insert(joint.child.link.as_str(), j);
+        child_joints.entry(joint.parent.link.as_str()).or_default().push(j);
+    }
+    let link_list = || urdf.links.iter().map(|l| format!("'{}'", l.name)).collect::<Vec<_>>().join(", ");
+    let find = |role: &str, name: &str| -> Result<String> {
+        if link_index.contains_key(name) {
+            Ok(name.to_string())
+        } else {
+            Err(r.err(format!("{role} link '{name}'"), format!("not found; the file's links are {}", link_list())))
+        }
+    };
+
+    let base = match base_link {
+        Some(name) => find("base", name)?,
+        None => {
+            let roots: Vec<&str> =
+                urdf.links.iter().map(|l| l.name.as_str()).filter(|n| !parent_joint.contains_key(n)).collect();
+            match roots.as_slice() {
+                [one] => one.to_string(),
+                [] => return Err(r.err("chain", "no root link (every link is some joint's child): give the base link")),
+                many => {
+                    return Err(r.err("chain", format!("several root links ({}): give the base link", quoted(many))))
+                }
+            }
+        }
+    };
+    let is_movable = |j: usize| matches!(urdf.joints[j].joint_type, JointType::Revolute | JointType::Continuous);
+
+    // The joints from `base` down to `tip`, in order; None when `tip` is not below `base`.
+    let path = |tip: &str| -> Result<Option<Vec<usize>>> {
+        let mut joints = Vec::new();
+        let mut link = tip;
+        while link != base {
+            let Some(&j) = parent_joint.get(link) else { return Ok(None) };
+            if joints.len() > urdf.joints.len() {
+                return Err(r.err(format!("link '{tip}'"), "its chain of parents forms a loop"));
+            }
+            joints.push(j);
+            link = urdf.joints[j].parent.link.as_str();
+        }
+        joints.reverse();
+        Ok(Some(joints))
+    };
+
+    let tip = match tip_link {
+        Some(name) => find("tip", name)?,
+        None => {
+            // The leaves below the base, by the number of movable joints above them.
+            let mut best: (usize, Vec<&str>) = (0, Vec::new());
+            for link in &urdf.links {
+                let name = link.name.as_str();
+                if child_joints.contains_key(name) {
+                    continue;
+                }
+                if let Some(p) = path(name)? {
+                    let n = p.iter().filter(|&&j| is_movable(j)).count();
+                    if n > best.0 || best.1.is_empty() {
+                        best = (n, vec![name]);
+                    } else if n == best.0 {
+                        best.1.push(name);
+                    }
+                }
+            }
+            match best.1.as_slice() {
+                [one] => one.to_string(),
+                many => {
+                    return Err(r.err(
+                        "chain",
+                        format!(
+                            "several links could be the tip ({}, each behind {} joints): give the tip link",
+                            quoted(many),
+                            best.0
+                        ),
+                    ))
+                }
+            }
+        }
+    };
+    let chain = path(&tip)?.ok_or_else(|| {
+        r.err(
+            "chain",
+            format!("no path from the base link '{base}' to the tip link '{tip}': '{tip}' is not below '{base}'"),
+        )
+    })?;
+    let mut movable = Vec::with_capacity(NJ);
+    for &j in &chain {
+        match urdf.joints[j].joint_type {
+            JointType::Revolute | JointType::Continuous => movable.push(j),
+            JointType::Fixed => {}
+            ref other => {
+                return Err(r.joint_err(
+                    j,
+                    format!(
+                        "is {}: m16ib's chain takes revolute and continuous joints (and fixed ones, folded in)",
+                        format!("{other:?}").to_lowercase()
+                    ),
+                ))
+            }
+        }
+    }
+    if movable.len() != NJ {
+        let names = movable.iter().map(|&j| format!("'{}'", urdf.joints[j].name)).collect::<Vec<_>>().join(", ");
+        return Err(r.err(
+            "chain",
+            format!(
+                "the chain from '{base}' to '{tip}' has {} revolute or continuous joints ({}); m16ib needs exactly {NJ}",
+                movable.len(),
+                if names.is_empty() { "none".to_string() } else { names }
+            ),
+        ));
+    }
+    let number: HashMap<usize, usize> = movable.iter().enumerate().map(|(k, &j)| (j, k + 1)).collect();
+
+    // Every link below the base: its body (0 = the base, k = link k) and its
+    // placement in that body's link frame; the joint frames P̂_k and axes u_k.
+    let mut placed: Vec<(usize, usize, Pose)> = Vec::new(); // (link index, body, pose in the body frame)
+    let mut joint_frame = [Pose::identity(); NJ];
+    let mut axis = [Vector3::z(); NJ];
+    let mut stack = vec![(link_index[base.as_str()], 0usize, Pose::identity())];
+    while let Some((link, body, t)) = stack.pop() {
+        placed.push((link, body, t));
+        for &j in child_joints.get(urdf.links[link].name.as_str()).map_or(&[][..], |v| v.as_slice()) {
+            let joint = &urdf.joints[j];
+            let t_joint = t * origin_pose(&joint.origin); // side joints locked at 0
+            let child = link_index[joint.child.link.as_str()];
+            match number.get(&j) {
+                Some(&k) => {
+                    joint_frame[k - 1] = t_joint;
+                    axis[k - 1] = Vector3::from(joint.axis.xyz.0).normalize();
+                    stack.push((child, k, Pose::identity()));
+                }
+                None => stack.push((child, body, t_joint)),
+            }
+        }
+    }
+    let tip_pose = placed.iter().find(|p| urdf.links[p.0].name == tip).map(|p| p.2).unwrap_or_else(Pose::identity);
+
+    // The chain form: F_1 = P̂_1 A_1, M_k = A_kᵀ P̂_{k+1} A_{k+1}, M_6 = A_6ᵀ T_tip.
+    let a: [Pose; NJ] = std::array::from_fn(|k| rotation_pose(align_z(&axis[k])));
+    let base_pose = joint_frame[0] * a[0];
+    let g: [Pose; NJ] = std::array::from_fn(|k| if k + 1 < NJ { joint_frame[k + 1] * a[k + 1] } else { tip_pose });
+    let placements: [Pose; NJ] = std::array::from_fn(|k| a[k].inverse() * g[k]);
+
+    // Bodies 1…6: lump the inertials in link k's frame, then ρ_k and I_k in F_{k+1} = L_k G_k.
+    let mut lacking = Vec::new();
+    let links: [Inertial; NJ] = std::array::from_fn(|k| {
+        let members: Vec<&(usize, usize, Pose)> = placed.iter().filter(|p| p.1 == k + 1).collect();
+        if !members.iter().any(|p| has_inertial.contains(&urdf.links[p.0].name)) {
+            lacking.extend(members.iter().map(|p| urdf.links[p.0].name.clone()));
+        }
+        let parts: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = members
+            .iter()
+            .map(|&&(l, _, t)| {
+                let i = &urdf.links[l].inertial;
+                let frame = t * origin_pose(&i.origin);
+                let n = &i.inertia;
+                let tensor = Matrix3::new(n.ixx, n.ixy, n.ixz, n.ixy, n.iyy, n.iyz, n.ixz, n.iyz, n.izz);
+                let r = frame.rotation.matrix();
+                (i.mass.value, frame.translation.vector, r * tensor * r.transpose())
+            })
+            .collect();
+        let (mass, com, inertia) = lump(&parts);
+        let r_g = g[k].rotation.matrix();
+        Inertial { mass, rho: r_g.tr_mul(&com), inertia: r_g.transpose() * inertia * r_g }
+    });
+
+    let limits = JointLimits {
+        q_min: std::array::from_fn(|k| match urdf.joints[movable[k]].joint_type {
+            JointType::Continuous => -CONTINUOUS_RANGE,
+            _ => urdf.joints[movable[k]].limit.lower.max(-CONTINUOUS_RANGE),
+        }),
+        q_max: std::array::from_fn(|k| match urdf.joints[movable[k]].joint_type {
+            JointType::Continuous => CONTINUOUS_RANGE,
+            _ => urdf.joints[movable[k]].limit.upper.min(CONTINUOUS_RANGE),
+        }),
+        qd_max: std::array::from_fn(|k| {
+            let v = urdf.joints[movable[k]].limit.velocity;
+            if v > 0.0 && v.is_finite() {
+                v
+            } else {
+                f64::INFINITY
+            }
+        }),
+    };
+    for (k, &j) in movable.iter().enumerate() {
+        if !(limits.q_min[k] < limits.q_max[k]) {
+            let l = &urdf.joints[j].limit;
+            return Err(r.joint_err(
+                j,
+                format!(
+                    "a revolute joint needs <limit> lower < upper, got [{}, {}] (is <limit> missing? \
+                     a joint without range is 'continuous')",
+                    l.lower, l.upper
+                ),
+            ));
+        }
+    }
+    let names = Names {
+        robot: urdf.name.clone(),
+        base: base.clone(),
+        links: std::array::from_fn(|k| urdf.joints[movable[k]].child.link.clone()),
+        tip: tip.clone(),
+        joints: std::array::from_fn(|k| urdf.joints[movable[k]].name.clone()),
+    };
+    let continuous = std::array::from_fn(|k| urdf.joints[movable[k]].joint_type == JointType::Continuous);
+    let robot = Robot::from_chain(base_pose, placements, limits, links, payload, Vector3::new(0.0, 0.0, -G))?;
+    Ok(robot.with_description(names, continuous, lacking))
+}
+
+/// 'a', 'b', 'c'
+fn quoted(names: &[&str]) -> String {
+    names.iter().map(|n| format!("'{n}'")).collect::<Vec<_>>().join(", ")
+}
+
+/// One rigid body from parts (mass, centre of mass, centroidal inertia, all in
+/// one frame): the total mass, its centre of mass and its centroidal inertia
+/// Σ I_j + m_j (|d_j|² 1 − d_j d_jᵀ), d_j from the common centre to part j's.
+pub fn lump(parts: &[(f64, Vector3<f64>, Matrix3<f64>)]) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let mass: f64 = parts.iter().map(|p| p.0).sum();
+    let com = if mass > 0.0 { parts.iter().map(|p| p.1 * p.0).sum::<Vector3<f64>>() / mass } else { Vector3::zeros() };
+    let inertia = parts
+        .iter()
+        .map(|(m, c, i)| {
+            let d = c - com;
+            i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * *m
+        })
+        .sum();
+    (mass, com, inertia)
+}
