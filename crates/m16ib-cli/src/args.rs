@@ -16,12 +16,30 @@ pub struct Cli {
 pub enum Command {
     /// Lift a payload along a straight line (the report's task) and compute the joint torques.
     Lift(LiftArgs),
+    /// Write the URDF of the built-in M-16iB model (for Pinocchio, MuJoCo, PyBullet, RViz).
+    Urdf(UrdfArgs),
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct UrdfArgs {
+    /// Payload mass (kg), a point mass rigidly attached at tool0 (the report's F_7).
+    #[arg(long, value_name = "KG", default_value_t = 0.0, value_parser = finite_f64)]
+    pub mass: f64,
+    /// Output file (written atomically); standard output when absent.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct LiftArgs {
-    /// Payload mass (kg), a point mass at the flange.
+    /// The robot: a URDF file with a chain of six revolute/continuous joints from its root
+    /// link to its tip link (default: the built-in M-16iB of the report).
+    #[arg(long, value_name = "FILE.urdf")]
+    pub robot: Option<PathBuf>,
+    /// Payload mass (kg), a point mass at the flange (F_7; a URDF robot's tip link), added to
+    /// whatever the URDF already carries there.
     #[arg(long, value_name = "KG", default_value_t = 2.0, value_parser = finite_f64)]
     pub mass: f64,
     /// Distance travelled (m).
@@ -39,6 +57,10 @@ pub struct LiftArgs {
     /// Direction of motion in the base frame (normalised).
     #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1", value_parser = vec3)]
     pub direction: [f64; 3],
+    /// IK start guess for the first path point (rad); the default is the report's t0, meant
+    /// for the built-in model (give your own for a URDF robot).
+    #[arg(long, value_name = "Q1,…,Q6", value_parser = vec6)]
+    pub q0: Option<[f64; 6]>,
     /// How joint rates and accelerations are obtained.
     #[arg(long, value_enum, default_value_t = Rates::Exact)]
     pub rates: Rates,
@@ -68,15 +90,25 @@ fn finite_f64(s: &str) -> Result<f64, String> {
     }
 }
 
-/// Three comma-separated finite numbers.
-fn vec3(s: &str) -> Result<[f64; 3], String> {
+/// N comma-separated finite numbers.
+fn vector<const N: usize>(s: &str, shape: &str) -> Result<[f64; N], String> {
     let parts: Vec<&str> = s.split(',').collect();
-    if parts.len() != 3 {
-        return Err(format!("'{s}' is not three comma-separated numbers X,Y,Z"));
+    if parts.len() != N {
+        return Err(format!("'{s}' is not {N} comma-separated numbers {shape}"));
     }
-    let mut v = [0.0; 3];
+    let mut v = [0.0; N];
     for (x, p) in v.iter_mut().zip(parts) {
         *x = finite_f64(p)?;
     }
     Ok(v)
+}
+
+/// Three comma-separated finite numbers.
+fn vec3(s: &str) -> Result<[f64; 3], String> {
+    vector(s, "X,Y,Z")
+}
+
+/// Six comma-separated finite numbers.
+fn vec6(s: &str) -> Result<[f64; 6], String> {
+    vector(s, "Q1,Q2,Q3,Q4,Q5,Q6")
 }

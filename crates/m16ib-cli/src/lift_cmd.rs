@@ -3,25 +3,29 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use m16ib_core::lift::{lift, LiftSpec};
+use m16ib_core::lift::{lift, LiftSpec, REPORT_Q0};
 use m16ib_core::output::Staged;
 use m16ib_core::path::LinePath;
 use m16ib_core::rates::RateMethod;
 use m16ib_core::summary::Summary;
-use m16ib_core::{csv, trj, Error, Payload, Result, Robot};
-use nalgebra::Vector3;
+use m16ib_core::{csv, trj, Error, Result};
+use nalgebra::{Vector3, Vector6};
 
 use clap::ValueEnum;
 
 use crate::args::{LiftArgs, Rates};
 use crate::outdir::OutDir;
+use crate::robot_arg::load_robot;
 
 /// The FANUC M-16iB/20's rated payload (kg).
 const RATED_PAYLOAD: f64 = 20.0;
 
 pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     let started = Instant::now();
-    let robot = Robot::m16ib_with_payload(Payload::point(a.mass)?);
+    let robot = load_robot(a.robot.as_deref(), a.mass)?;
+    if let (Err(e), Some(path)) = (robot.check_dynamics(), &a.robot) {
+        return Err(Error::invalid("robot", path.display(), e.to_string()));
+    }
     let direction = Vector3::from(a.direction);
     let norm = direction.norm();
     if norm == 0.0 {
@@ -41,6 +45,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
             Rates::FiniteDifference => RateMethod::FiniteDifference,
             Rates::FiniteDifferenceFiltered => RateMethod::FiniteDifferenceFiltered,
         },
+        q0: Vector6::from(a.q0.unwrap_or(REPORT_Q0)),
         ..LiftSpec::default()
     };
     spec.path.validate()?;
@@ -74,13 +79,16 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         a.dt,
         a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
     );
+    if let Some(path) = &a.robot {
+        println!("robot '{}' from {}", robot.names().robot, path.display());
+    }
     print!("{summary}");
     for (i, j) in summary.joints.iter().enumerate() {
         if j.speed.value > j.speed_limit {
             println!("warning: joint {} exceeds its speed limit at t = {} s", i + 1, j.speed.t);
         }
     }
-    if a.mass > RATED_PAYLOAD {
+    if a.robot.is_none() && a.mass > RATED_PAYLOAD {
         println!("warning: {} kg is above the M-16iB/20's rated payload of {RATED_PAYLOAD} kg", a.mass);
     }
     let iters = traj.ik_iterations.iter().max().copied().unwrap_or(0);

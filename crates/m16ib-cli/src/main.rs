@@ -4,6 +4,8 @@
 mod args;
 mod lift_cmd;
 mod outdir;
+mod robot_arg;
+mod urdf_cmd;
 
 use std::process::ExitCode;
 
@@ -13,6 +15,7 @@ fn main() -> ExitCode {
     let cli = args::Cli::parse();
     let result = match cli.command {
         args::Command::Lift(a) => lift_cmd::run(&a),
+        args::Command::Urdf(a) => urdf_cmd::run(&a),
     };
     match result {
         Ok(code) => code,
@@ -31,10 +34,11 @@ fn describe(e: &m16ib_core::Error) -> String {
     }
 }
 
-/// 2 for bad arguments (as clap's usage errors), 1 for everything else.
+/// 2 for bad arguments (as clap's usage errors) and unusable robot files, 1 for everything else.
 fn exit_code(e: &m16ib_core::Error) -> u8 {
+    use m16ib_core::Error;
     match e {
-        m16ib_core::Error::InvalidParameter { .. } => 2,
+        Error::InvalidParameter { .. } | Error::Urdf { .. } | Error::MissingInertia { .. } => 2,
         _ => 1,
     }
 }
