@@ -604,8 +604,15 @@ fn bad_files_give_errors_naming_the_element_and_the_problem() {
         "</robot>",
         r#"<joint name="camera_mount" type="fixed"><parent link="link_6"/><child link="camera"/></joint><link name="camera"/></robot>"#,
     );
-    assert_mentions(load_error(&two_tips, None, None), "chain", &["several links could be the tip", "camera", "tool0"]);
-    assert!(Robot::from_urdf_str(&two_tips, None, Some("tool0"), none()).is_ok());
+    // ROS-Industrial's tool0 wins a tie; without it the tip must be named.
+    assert_eq!(Robot::from_urdf_str(&two_tips, None, None, none()).unwrap().names().tip, "tool0");
+    let two_tips = two_tips.replace("tool0", "flange_frame");
+    assert_mentions(
+        load_error(&two_tips, None, None),
+        "chain",
+        &["several links could be the tip", "'camera'", "'flange_frame'"],
+    );
+    assert_eq!(Robot::from_urdf_str(&two_tips, None, Some("camera"), none()).unwrap().names().tip, "camera");
 }
 
 #[test]

@@ -52,7 +52,7 @@ use crate::robot::{Inertial, JointLimits, Names, Payload, Robot, CONTINUOUS_RANG
 impl Robot {
     /// The robot described by the URDF text `xml`, from `base_link` (default:
     /// the file's root link) to `tip_link` (default: the leaf behind the most
-    /// revolute/continuous joints, which must be unique), carrying `payload`
+    /// revolute/continuous joints; of several, `tool0`, else an error), carrying `payload`
     /// at the tip link's frame. Gravity is 9.81 m/s² along −z of the base link.
     ///
     /// ```
@@ -297,6 +297,8 @@ fn load(
             }
             match best.1.as_slice() {
                 [one] => one.to_string(),
+                // ROS-Industrial's tool flange frame (REP 199) wins a tie.
+                many if many.contains(&"tool0") => "tool0".to_string(),
                 many => {
                     return Err(r.err(
                         "chain",
