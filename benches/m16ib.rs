@@ -39,6 +39,15 @@ fn benches(c: &mut Criterion) {
     c.bench_function("fk", |b| b.iter(|| robot.fk(black_box(&q))));
     c.bench_function("jacobian", |b| b.iter(|| robot.jacobian(black_box(&q))));
 
+    // The same robot as a general chain, read back from its URDF (no DH fast paths).
+    let xml = m16ib_core::urdf_export::to_urdf_string(&Robot::m16ib(0.0));
+    let chain = Robot::from_urdf_str(&xml, None, None, m16ib_core::Payload::point(2.0).unwrap()).unwrap();
+    c.bench_function("rnea (URDF chain)", |b| b.iter(|| chain.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
+    c.bench_function("fk (URDF chain)", |b| b.iter(|| chain.fk(black_box(&q))));
+    c.bench_function("from_urdf_str (the exported M-16iB)", |b| {
+        b.iter(|| Robot::from_urdf_str(black_box(&xml), None, None, m16ib_core::Payload::point(2.0).unwrap()).unwrap())
+    });
+
     // One path point solved from the previous point's solution, as `lift` does.
     let target = spec.path.sample(traj.t[k]).pose;
     let warm: Vector6<f64> = traj.q[k - 1];
