@@ -5,19 +5,19 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use m16ib_core::dynamics::{dynamics, read_trajectory, SampleRates};
-use m16ib_core::output::Staged;
 use m16ib_core::summary::Summary;
-use m16ib_core::{csv, Error, Payload, Result, Robot};
+use m16ib_core::{csv, Error, Result};
 
 use clap::ValueEnum;
 
 use crate::args::{DynamicsArgs, SampleRatesArg};
-use crate::outdir::OutDir;
+use crate::outputs;
+use crate::robot_arg::load_robot;
 use crate::verdict;
 
 pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let started = Instant::now();
-    let robot = Robot::m16ib_with_payload(Payload::point(a.mass)?);
+    let robot = load_robot(a.robot.as_deref(), a.mass)?;
     let limits = verdict::load(&a.limits, &robot)?;
     let stem = a
         .trj
@@ -36,21 +36,17 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let traj = dynamics(&robot, &input, rates)?;
     let computed = started.elapsed();
 
-    let csv_text = csv::to_csv_string(&traj);
-    let out = OutDir::create(&a.out)?;
-    let written = (|| {
-        let mut staged = Staged::new();
-        staged.add(out.path.join(&target_name), csv_text.as_bytes())?;
-        staged.commit()
-    })();
-    let written = written.inspect_err(|_| out.remove_created())?;
+    let stem = stem.to_string_lossy();
+    let files = vec![(target_name.display().to_string(), csv::to_csv_string(&traj).into_bytes())];
+    let written = outputs::write(&a.out, &stem, files, &robot, &traj, &a.visuals)?;
 
     say!(
-        "m16ib dynamics: {}, {} kg, dt {} s, {} rates",
+        "m16ib dynamics: {}, {} kg, dt {} s, {} rates{}",
         a.trj.display(),
         a.mass,
         traj.dt,
-        a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+        a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default(),
+        a.robot.as_ref().map(|p| format!(", robot '{}' from {}", robot.names().robot, p.display())).unwrap_or_default()
     );
     say_raw!("{}", Summary::with_limits(&limits, &traj));
     let code = verdict::report(&a.limits, &limits, &traj);

@@ -21,6 +21,9 @@ mod args;
 mod dynamics_cmd;
 mod lift_cmd;
 mod outdir;
+mod outputs;
+mod robot_arg;
+mod urdf_cmd;
 mod verdict;
 
 use std::process::ExitCode;
@@ -32,6 +35,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         args::Command::Lift(a) => lift_cmd::run(&a),
         args::Command::Dynamics(a) => dynamics_cmd::run(&a),
+        args::Command::Urdf(a) => urdf_cmd::run(&a),
     };
     match result {
         Ok(code) => code,
@@ -50,11 +54,12 @@ fn describe(e: &m16ib_core::Error) -> String {
     }
 }
 
-/// 2 for bad arguments (as clap's usage errors), 1 for everything else
+/// 2 for bad arguments (as clap's usage errors) and unusable robot files, 1 for everything else
 /// (3, a limit exceeded under `--strict`, is a successful run's code: [`verdict`]).
 fn exit_code(e: &m16ib_core::Error) -> u8 {
+    use m16ib_core::Error;
     match e {
-        m16ib_core::Error::InvalidParameter { .. } => 2,
+        Error::InvalidParameter { .. } | Error::Urdf { .. } | Error::MissingInertia { .. } => 2,
         _ => 1,
     }
 }

@@ -51,8 +51,17 @@ fn torques_of_the_lifts_trj_match_the_lifts_exact_rate_torques() {
     }
     // <stem>.csv, the lift.csv columns, the same t and angles (to the .trj's 9 decimals),
     // torques within 1e-4 N·m of the exact-rate ones (the scheme's error at dt = 0.04 s).
-    let names: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(names, ["lift.csv"]);
+    let names = |dir: &Path| {
+        let mut n: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        n.sort();
+        n
+    };
+    assert_eq!(names(&out), ["lift.csv", "lift.layout.json", "lift.mcap", "plots"]);
+    assert_eq!(names(&out.join("plots")).len(), 8);
+    let bare = base.join("bare");
+    let o = m16ib(&["dynamics", "--trj", s(&lift_dir.join("lift.trj")), "--out", s(&bare), "--no-mcap", "--no-plots"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(names(&bare), ["lift.csv"]);
     let header = |p: &Path| std::fs::read_to_string(p).unwrap().lines().next().unwrap().to_string();
     assert_eq!(header(&out.join("lift.csv")), header(&lift_dir.join("lift.csv")));
     let (got, want) = (rows(&out.join("lift.csv")), rows(&lift_dir.join("lift.csv")));

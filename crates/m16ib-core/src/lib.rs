@@ -9,7 +9,8 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`robot`] | the immutable model: DH rows, ranges, speeds, inertial data, payload |
+//! | [`robot`] | the immutable model: chain, ranges, speeds, inertial data, payload, names |
+//! | [`kinematics`] | the chain F_{i+1} = F_i Rz(θ_i) M_i: DH rows or general placements |
 //! | [`dh`] | the DH transform T_i of one member |
 //! | [`fk`] | the frames F_1 … F_7 |
 //! | [`jacobian`] | the geometric Jacobian and J̇θ̇ |
@@ -27,6 +28,8 @@
 //! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
 //! | [`trj`], [`csv`] | the report's `.trj` file and the CSV: writers and strict readers |
 //! | [`input`], [`output`] | bounded reads, all-or-nothing writes |
+//! | [`urdf`] | a robot from a URDF (any 6-joint serial arm) |
+//! | [`urdf_export`] | the URDF of a robot, for other tools |
 //! | [`error`] | the one error type |
 //!
 //! Conventions: SI units and radians; frames as in the report (F_i carries
@@ -44,6 +47,7 @@ pub mod fk;
 pub mod ik;
 pub mod input;
 pub mod jacobian;
+pub mod kinematics;
 pub mod lift;
 pub mod limits;
 pub mod output;
@@ -56,10 +60,13 @@ pub mod summary;
 pub mod trajectory;
 pub mod trig;
 pub mod trj;
+pub mod urdf;
+pub mod urdf_export;
 
 pub use error::{Error, Result};
 pub use fk::Pose;
-pub use robot::{Inertial, JointLimits, Payload, Robot};
+pub use kinematics::Kinematics;
+pub use robot::{Inertial, JointLimits, Names, Payload, Robot};
 pub use trajectory::Trajectory;
 
 use nalgebra::{Matrix6, Vector6};

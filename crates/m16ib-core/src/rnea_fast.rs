@@ -14,6 +14,9 @@
 //! - Q_i = Rz(θ_i) Rx(α_i) is applied as a planar rotation and, for the
 //!   twists 0 and ±90° of the M-16iB, a signed permutation; the products with
 //!   the structural zeros of r_i, mρ_i and I_O are left out at compile time;
+//!   for a general chain (T_i = Rz(θ_i) M_i, [`crate::kinematics`]) Rx(α_i)
+//!   becomes the rotation R_i of M_i, r_i = R_iᵀ p_i, and a_1 = −g is taken
+//!   into F_1;
 //! - the six sines and cosines at once ([`sin_cos6`]), no allocation.
 //!
 //! The arithmetic is generic over [`Real`]: `f64` for one state, [`Lanes`]
@@ -24,6 +27,7 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 use std::f64::consts::FRAC_PI_2;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
+use crate::kinematics::Kinematics;
 use crate::robot::{Robot, NJ};
 use crate::trig;
 
@@ -169,13 +173,15 @@ impl<T: Real> SubAssign for V3<T> {
     }
 }
 
-/// Rx(α) as the permutation it is for the usual twists.
+/// Rx(α) as the permutation it is for the usual twists; `Matrix` is any
+/// other rotation (a general twist, or the rotation of a chain's placement M_i),
+/// row-major.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Twist {
     Zero,
     PlusHalfPi,
     MinusHalfPi,
-    General { s: f64, c: f64 },
+    Matrix([[f64; 3]; 3]),
 }
 
 impl Twist {
@@ -187,19 +193,40 @@ impl Twist {
         } else if alpha == -FRAC_PI_2 {
             Twist::MinusHalfPi
         } else {
-            let (s, c) = alpha.sin_cos();
-            Twist::General { s, c }
+            Twist::from_matrix(&nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), alpha).into_inner())
         }
     }
 
-    /// The (sin α, cos α) of the twist.
-    fn sin_cos(self) -> (f64, f64) {
+    fn from_matrix(r: &Matrix3<f64>) -> Twist {
+        Twist::Matrix(std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)])))
+    }
+
+    /// The rotation as a matrix (exact for the permutations).
+    fn matrix(self) -> Matrix3<f64> {
         match self {
-            Twist::Zero => (0.0, 1.0),
-            Twist::PlusHalfPi => (1.0, 0.0),
-            Twist::MinusHalfPi => (-1.0, 0.0),
-            Twist::General { s, c } => (s, c),
+            Twist::Zero => Matrix3::identity(),
+            Twist::PlusHalfPi => Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0),
+            Twist::MinusHalfPi => Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0),
+            Twist::Matrix(m) => Matrix3::from_fn(|i, j| m[i][j]),
         }
+    }
+
+    /// R v and Rᵀ v for the general case.
+    #[inline(always)]
+    fn mul<T: Real>(self, v: V3<T>, transpose: bool) -> V3<T> {
+        let m = match self {
+            Twist::Matrix(m) => m,
+            other => {
+                let r = other.matrix();
+                std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)]))
+            }
+        };
+        let e = |i: usize, j: usize| T::splat(if transpose { m[j][i] } else { m[i][j] });
+        V3::new(
+            e(0, 0) * v.x + e(0, 1) * v.y + e(0, 2) * v.z,
+            e(1, 0) * v.x + e(1, 1) * v.y + e(1, 2) * v.z,
+            e(2, 0) * v.x + e(2, 1) * v.y + e(2, 2) * v.z,
+        )
     }
 }
 
@@ -259,11 +286,7 @@ fn rx_t<const C: Code, T: Real>(tw: Twist, v: V3<T>) -> V3<T> {
         0 => v,
         1 => V3::new(v.x, v.z, -v.y),
         2 => V3::new(v.x, -v.z, v.y),
-        _ => {
-            let (s, c) = tw.sin_cos();
-            let (s, c) = (T::splat(s), T::splat(c));
-            V3::new(v.x, c * v.y + s * v.z, -s * v.y + c * v.z)
-        }
+        _ => tw.mul(v, true),
     }
 }
 
@@ -274,11 +297,7 @@ fn rx<const C: Code, T: Real>(tw: Twist, v: V3<T>) -> V3<T> {
         0 => v,
         1 => V3::new(v.x, -v.z, v.y),
         2 => V3::new(v.x, v.z, -v.y),
-        _ => {
-            let (s, c) = tw.sin_cos();
-            let (s, c) = (T::splat(s), T::splat(c));
-            V3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z)
-        }
+        _ => tw.mul(v, false),
     }
 }
 
@@ -365,11 +384,17 @@ impl DhDynamics {
     /// Folds `robot`'s constants (the payload into link 6).
     pub fn new(robot: &Robot) -> DhDynamics {
         let bodies: [Body; NJ] = std::array::from_fn(|i| {
-            let row = robot.dh[i];
-            let twist = Twist::new(row.alpha);
-            let (sa, ca) = twist.sin_cos();
-            // r = Rx(α)ᵀ (a, 0, b)
-            let r = Vector3::new(row.a, sa * row.b, ca * row.b);
+            let (twist, r) = match &robot.kin {
+                Kinematics::Dh(dh) => {
+                    let twist = Twist::new(dh[i].alpha);
+                    // r = Rx(α)ᵀ (a, 0, b)
+                    (twist, twist.matrix().tr_mul(&Vector3::new(dh[i].a, 0.0, dh[i].b)))
+                }
+                Kinematics::Chain { placements, .. } => {
+                    let twist = Twist::from_matrix(placements[i].rotation.matrix());
+                    (twist, placements[i].rotation.matrix().tr_mul(&placements[i].translation.vector))
+                }
+            };
             let link = robot.members[i];
             let mut mass = link.mass;
             let mut m_rho = link.mass * link.rho;
@@ -386,7 +411,7 @@ impl DhDynamics {
                 Twist::Zero => 0,
                 Twist::PlusHalfPi => 1,
                 Twist::MinusHalfPi => 2,
-                Twist::General { .. } => 3,
+                Twist::Matrix(_) => 3,
             };
             let (r, m_rho): ([f64; 3], [f64; 3]) = (r.into(), m_rho.into());
             let i_code = mask(&[i_o[(0, 1)], i_o[(0, 2)], i_o[(1, 2)]]);
@@ -394,7 +419,8 @@ impl DhDynamics {
             Body { twist, r, mass, m_rho, i_o: std::array::from_fn(|r| std::array::from_fn(|c| i_o[(r, c)])), code }
         });
         let specialised = bodies[..5].iter().map(|b| b.code).eq(M16IB_CODES);
-        DhDynamics { bodies, a_base: (-robot.gravity).into(), specialised }
+        let a_base = robot.kin.base().rotation.matrix().tr_mul(&-robot.gravity);
+        DhDynamics { bodies, a_base: a_base.into(), specialised }
     }
 
     /// Motor torques τ (N·m): equal to [`crate::rnea::rnea`] to rounding.

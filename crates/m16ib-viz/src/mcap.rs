@@ -166,10 +166,12 @@ fn scene(robot: &Robot, ns: u64, path: &[Vector3<f64>]) -> Value {
     });
     entities.push(entity(ns, FRAME_NAMES[0], "base", vec![("cubes", json!([pedestal]))]));
     for i in 1..=NJ {
-        let dh = &robot.dh()[i - 1];
+        // Rods along the placement M_i = (p, R): up the joint axis to p_z, then across
+        // to p (for a DH row (0, 0, b_i) and (a_i, 0, b_i)).
+        let p = robot.kinematics().placement(i - 1).translation.vector;
         let d = 0.16 - 0.015 * i as f64; // thinner towards the wrist
-        let elbow = Vector3::new(0.0, 0.0, dh.b);
-        let end = Vector3::new(dh.a, 0.0, dh.b);
+        let elbow = Vector3::new(0.0, 0.0, p.z);
+        let end = p;
         let mut cyl: Vec<Value> = [
             rod(Vector3::zeros(), elbow, d, LINK_COLOR),
             rod(elbow, end, d, LINK_COLOR),

@@ -11,7 +11,7 @@
 //! link_{i+1} in link_i is D_i · Rz(θ_{i+1}), exactly what a revolute joint of
 //! a URDF does, and `tool0` = link_6 · D_6 is F_7, the flange where the block sits.
 
-use m16ib_core::fk::{frames, pose, Pose};
+use m16ib_core::fk::{frames, Pose};
 use m16ib_core::jacobian::{jacobian, jacobian_dot_qdot};
 use m16ib_core::rnea::{inverse_dynamics, MemberState};
 use m16ib_core::robot::{Robot, NJ, NM};
@@ -25,10 +25,9 @@ pub const FRAME_NAMES: [&str; NJ + 2] =
 /// Joint names, `joint_1` … `joint_6`; joint i moves `link_i` in `link_{i−1}`.
 pub const JOINT_NAMES: [&str; NJ] = ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"];
 
-/// D_i = Tz(b_i) · Tx(a_i) · Rx(α_i): F_{i+1} in link_i (i = 1 … 6, index i−1).
+/// M_i, F_{i+1} in link_i (i = 1 … 6): for a DH row D_i = Tz(b_i) · Tx(a_i) · Rx(α_i).
 pub fn dh_fixed(robot: &Robot, i: usize) -> Pose {
-    let (q, a) = robot.dh()[i - 1].transform(0.0);
-    pose(q, a)
+    robot.kinematics().placement(i - 1)
 }
 
 fn rz(theta: f64) -> Pose {
@@ -39,7 +38,7 @@ fn rz(theta: f64) -> Pose {
 /// parent: `local[k]` places `FRAME_NAMES[k + 1]` in `FRAME_NAMES[k]`.
 pub fn local_transforms(robot: &Robot, q: &Vector6<f64>) -> [Pose; NJ + 1] {
     let mut local = [Pose::identity(); NJ + 1];
-    local[0] = rz(q[0]);
+    local[0] = robot.kinematics().base() * rz(q[0]);
     for i in 1..NJ {
         local[i] = dh_fixed(robot, i) * rz(q[i]);
     }
