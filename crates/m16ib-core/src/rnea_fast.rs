@@ -211,22 +211,24 @@ impl Twist {
         }
     }
 
-    /// R v and Rᵀ v for the general case.
+    /// R v, or Rᵀ v, deciding on the twist at run time (for a body of unknown structure).
     #[inline(always)]
     fn mul<T: Real>(self, v: V3<T>, transpose: bool) -> V3<T> {
-        let m = match self {
-            Twist::Matrix(m) => m,
-            other => {
-                let r = other.matrix();
-                std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)]))
+        match self {
+            Twist::Zero => v,
+            Twist::PlusHalfPi if transpose => V3::new(v.x, v.z, -v.y),
+            Twist::PlusHalfPi => V3::new(v.x, -v.z, v.y),
+            Twist::MinusHalfPi if transpose => V3::new(v.x, -v.z, v.y),
+            Twist::MinusHalfPi => V3::new(v.x, v.z, -v.y),
+            Twist::Matrix(m) => {
+                let e = |i: usize, j: usize| T::splat(if transpose { m[j][i] } else { m[i][j] });
+                V3::new(
+                    e(0, 0) * v.x + e(0, 1) * v.y + e(0, 2) * v.z,
+                    e(1, 0) * v.x + e(1, 1) * v.y + e(1, 2) * v.z,
+                    e(2, 0) * v.x + e(2, 1) * v.y + e(2, 2) * v.z,
+                )
             }
-        };
-        let e = |i: usize, j: usize| T::splat(if transpose { m[j][i] } else { m[i][j] });
-        V3::new(
-            e(0, 0) * v.x + e(0, 1) * v.y + e(0, 2) * v.z,
-            e(1, 0) * v.x + e(1, 1) * v.y + e(1, 2) * v.z,
-            e(2, 0) * v.x + e(2, 1) * v.y + e(2, 2) * v.z,
-        )
+        }
     }
 }
 
@@ -433,9 +435,9 @@ impl DhDynamics {
     /// τ for one state (`T = f64`) or several side by side (`T = Lanes<N>`).
     #[inline(always)]
     pub fn rnea_generic<T: Real>(&self, q: &[T; NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
+        const C: [Code; 5] = M16IB_CODES;
         if self.specialised {
             // The M-16iB's links 1–5, link 6 with any payload.
-            const C: [Code; 5] = M16IB_CODES;
             self.rnea_with::<{ C[0] }, { C[1] }, { C[2] }, { C[3] }, { C[4] }, ANY, T>(q, qd, qdd)
         } else {
             self.rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, T>(q, qd, qdd)
