@@ -1,0 +1,36 @@
+"""FANUC M-16iB kinematics, inverse kinematics and Newton–Euler joint torques.
+
+A thin layer over the Rust crate ``m16ib-core`` with the same names, on numpy
+arrays. Units: m, kg, rad, s, N·m. Joint arrays have shape (6,) for one state
+or (N, 6) for N states; poses are (4, 4) homogeneous transforms of the flange
+frame F7 in the base frame; Jacobian rows are ω then v.
+
+>>> import m16ib
+>>> robot = m16ib.Robot.m16ib(payload=2.0)
+>>> traj = m16ib.lift(mass=2.0, height=0.2, time=10.0, dt=0.04)
+>>> tau = robot.rnea(traj.q, traj.qd, traj.qdd)   # (251, 6) N·m
+"""
+
+from ._m16ib import (
+    PARALLEL_MIN,
+    REPORT_ORIENTATION,
+    REPORT_Q0,
+    Dynamics,
+    IkError,
+    Robot,
+    Trajectory,
+    __version__,
+    lift,
+)
+
+__all__ = [
+    "PARALLEL_MIN",
+    "REPORT_ORIENTATION",
+    "REPORT_Q0",
+    "Dynamics",
+    "IkError",
+    "Robot",
+    "Trajectory",
+    "__version__",
+    "lift",
+]

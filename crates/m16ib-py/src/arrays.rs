@@ -1,0 +1,201 @@
+//! Reading numpy inputs and making numpy outputs.
+//!
+//! Every input goes through [`f64_array`]: a float64 ndarray is borrowed as it
+//! is (no copy); anything else (lists, tuples, integer or float32 arrays) is
+//! converted with `numpy.asarray` and must have a real numeric dtype. Every
+//! failure is a `ValueError` whose message starts with the argument's name.
+
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
+use std::borrow::Cow;
+
+use numpy::ndarray::{Array, ArrayViewD, IxDyn};
+use numpy::{
+    PyArray, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
+    PyUntypedArray, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+/// A `ValueError` whose message starts with the argument's name.
+pub fn value_error(name: &str, msg: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(format!("{name}: {msg}"))
+}
+
+/// `(6,)`, `(N, 6)`, … as Python prints a shape.
+pub fn shape_str(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// `obj` as a read-only float64 array: borrowed when it already is one, else
+/// converted by `numpy.asarray` (dtype kinds f, i, u only: no bool, complex,
+/// string or object arrays).
+pub fn f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        return a.try_readonly().map_err(|e| value_error(name, e));
+    }
+    let py = obj.py();
+    let cannot = |e: PyErr| value_error(name, format!("cannot convert to a float64 array ({e})"));
+    let a = PyModule::import(py, "numpy")?
+        .call_method1("asarray", (obj,))
+        .map_err(cannot)?;
+    let a = a
+        .cast_into::<PyUntypedArray>()
+        .map_err(|e| cannot(e.into()))?;
+    let dtype = a.dtype();
+    if !matches!(dtype.kind(), b'f' | b'i' | b'u') {
+        return Err(value_error(
+            name,
+            format!("cannot convert an array of dtype {dtype} to float64"),
+        ));
+    }
+    let a = a
+        .call_method1("astype", ("float64",))
+        .map_err(cannot)?
+        .cast_into::<PyArrayDyn<f64>>()
+        .map_err(|e| cannot(e.into()))?;
+    a.try_readonly().map_err(|e| value_error(name, e))
+}
+
+/// `[a, b, …]` for a message.
+fn list_str<'a>(x: impl Iterator<Item = &'a f64>) -> String {
+    let items: Vec<String> = x.map(|v| format!("{v}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// Checks that every value is finite.
+pub fn check_finite(name: &str, view: &ArrayViewD<'_, f64>) -> PyResult<()> {
+    if view.iter().all(|x| x.is_finite()) {
+        return Ok(());
+    }
+    let msg = if view.len() <= 16 {
+        format!("every value must be finite (no NaN or infinity), got {}", list_str(view.iter()))
+    } else {
+        let k = view.iter().position(|x| !x.is_finite()).unwrap_or(0);
+        format!("every value must be finite (no NaN or infinity); flat element {k} is not")
+    };
+    Err(value_error(name, msg))
+}
+
+/// A finite array of exactly `shape`, copied into row-major order.
+pub fn fixed(obj: &Bound<'_, PyAny>, name: &str, shape: &[usize]) -> PyResult<Vec<f64>> {
+    let a = f64_array(obj, name)?;
+    let view = a.as_array();
+    if view.shape() != shape {
+        return Err(value_error(
+            name,
+            format!("expected shape {}, got {}", shape_str(shape), shape_str(view.shape())),
+        ));
+    }
+    check_finite(name, &view)?;
+    Ok(view.iter().copied().collect())
+}
+
+/// A finite (6,) array.
+pub fn vector6(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector6<f64>> {
+    Ok(Vector6::from_row_slice(&fixed(obj, name, &[6])?))
+}
+
+/// A finite (3,) array.
+pub fn vector3(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vector3<f64>> {
+    Ok(Vector3::from_row_slice(&fixed(obj, name, &[3])?))
+}
+
+/// A finite (3, 3) array.
+pub fn matrix3(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Matrix3<f64>> {
+    Ok(Matrix3::from_row_slice(&fixed(obj, name, &[3, 3])?))
+}
+
+/// A finite (4, 4) array.
+pub fn matrix4(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Matrix4<f64>> {
+    Ok(Matrix4::from_row_slice(&fixed(obj, name, &[4, 4])?))
+}
+
+/// A batch of joint vectors: shape (6,) (one state, `batch = None`) or (N, 6).
+pub struct States<'py> {
+    array: PyReadonlyArrayDyn<'py, f64>,
+    /// N for an (N, 6) input.
+    pub batch: Option<usize>,
+}
+
+impl<'py> States<'py> {
+    /// Reads `obj`, checking its shape (finiteness is checked per state by the kernels).
+    pub fn new(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Self> {
+        let array = f64_array(obj, name)?;
+        let batch = match array.shape() {
+            [6] => None,
+            [n, 6] => Some(*n),
+            s => {
+                return Err(value_error(
+                    name,
+                    format!("expected shape (6,) or (N, 6), got {}", shape_str(s)),
+                ))
+            }
+        };
+        Ok(States { array, batch })
+    }
+
+    /// The shape, for messages.
+    pub fn shape(&self) -> &[usize] {
+        self.array.shape()
+    }
+
+    /// The values in row-major order, borrowed when the array is C-contiguous.
+    pub fn rows(&self) -> Cow<'_, [f64]> {
+        match self.array.as_slice() {
+            Ok(s) => Cow::Borrowed(s),
+            Err(_) => Cow::Owned(self.array.as_array().iter().copied().collect()),
+        }
+    }
+
+    /// The single state of a (6,) input, any strides.
+    pub fn single(&self) -> Vector6<f64> {
+        Vector6::from_iterator(self.array.as_array().iter().copied())
+    }
+}
+
+/// Requires `other` to have the shape of `first` (named `first_name`).
+pub fn same_shape(first_name: &str, first: &States<'_>, name: &str, other: &States<'_>) -> PyResult<()> {
+    if first.shape() != other.shape() {
+        return Err(value_error(
+            name,
+            format!(
+                "shape {} does not match {first_name}'s {}",
+                shape_str(other.shape()),
+                shape_str(first.shape())
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A new float64 array of `shape` holding `data` (row-major).
+pub fn new_array<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let a = Array::from_shape_vec(IxDyn(shape), data)
+        .map_err(|e| PyRuntimeError::new_err(format!("internal error: {e}")))?;
+    Ok(PyArray::from_owned_array(py, a))
+}
+
+/// Row-major values of a 4×4 matrix.
+pub fn rows4(m: &Matrix4<f64>) -> [f64; 16] {
+    std::array::from_fn(|k| m[(k / 4, k % 4)])
+}
+
+/// Row-major values of a 6×6 matrix.
+pub fn rows6(m: &nalgebra::Matrix6<f64>) -> [f64; 36] {
+    std::array::from_fn(|k| m[(k / 6, k % 6)])
+}
+
+/// Row-major values of a 3×3 matrix.
+pub fn rows3(m: &Matrix3<f64>) -> [f64; 9] {
+    std::array::from_fn(|k| m[(k / 3, k % 3)])
+}

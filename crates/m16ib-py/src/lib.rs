@@ -1,0 +1,58 @@
+//! The `m16ib` Python package's extension module `m16ib._m16ib`: a thin
+//! layer over `m16ib-core` with the same names, on numpy arrays.
+//!
+//! Errors: every core error is a `ValueError` carrying the core's message,
+//! except that an unreachable pose (`IkNotConverged`, `JointOutOfRange`, or a
+//! path point failing with either) is `m16ib.IkError`, a `ValueError`
+//! subclass, and a file error is an `OSError`. Bad arrays are `ValueError`s
+//! whose message starts with the argument's name.
+
+use m16ib_core::Error;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+
+mod arrays;
+mod batch;
+mod options;
+mod robot;
+mod trajectory;
+
+create_exception!(
+    m16ib,
+    IkError,
+    PyValueError,
+    "The inverse kinematics cannot reach a pose: the loop did not converge \
+     (out of reach, or too close to a singularity) or the solution lies outside a joint range."
+);
+
+/// The Python exception for a core error (message: the core error's Display).
+pub(crate) fn core_error(e: Error) -> PyErr {
+    let msg = e.to_string();
+    match (&e, e.root()) {
+        (Error::Io { path, source }, _) => match source.raw_os_error() {
+            Some(errno) => PyOSError::new_err((errno, source.to_string(), path.clone())),
+            None => PyOSError::new_err(msg),
+        },
+        (_, Error::IkNotConverged { .. } | Error::JointOutOfRange { .. }) => IkError::new_err(msg),
+        _ => PyValueError::new_err(msg),
+    }
+}
+
+#[pymodule]
+#[pyo3(name = "_m16ib")]
+fn m16ib_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<robot::PyRobot>()?;
+    m.add_class::<robot::PyDynamics>()?;
+    m.add_class::<trajectory::PyTrajectory>()?;
+    m.add_function(wrap_pyfunction!(trajectory::lift, m)?)?;
+    m.add("IkError", py.get_type::<IkError>())?;
+    m.add("REPORT_Q0", m16ib_core::lift::REPORT_Q0)?;
+    let qf = m16ib_core::path::report_orientation();
+    let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| qf[(i, j)]));
+    m.add("REPORT_ORIENTATION", rows)?;
+    m.add("PARALLEL_MIN", batch::PARALLEL_MIN)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

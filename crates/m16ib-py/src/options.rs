@@ -1,0 +1,132 @@
+//! Keyword arguments to core settings: [`IkOptions`], [`TaskSelection`],
+//! [`RateMethod`]. Every bad value is a `ValueError` naming the argument; an
+//! unknown keyword is a `TypeError`, as Python's own.
+
+use m16ib_core::ik::{IkOptions, TaskSelection};
+use m16ib_core::rates::RateMethod;
+use pyo3::exceptions::PyTypeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyString};
+
+use crate::arrays::value_error;
+
+/// The IK keyword arguments, in the order of [`IkOptions`]'s fields.
+pub const IK_OPTIONS: [&str; 7] = [
+    "orientation_task",
+    "position_task",
+    "step",
+    "null_space_gain",
+    "max_iterations",
+    "position_tolerance",
+    "orientation_tolerance",
+];
+
+/// A real number (Python float or int, numpy scalar, anything with `__float__`).
+pub fn real(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    if obj.is_instance_of::<PyString>() {
+        return Err(value_error(name, format!("expected a real number, got the string {obj:?}")));
+    }
+    obj.extract::<f64>().map_err(|_| {
+        let ty = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_else(|_| "?".into());
+        value_error(name, format!("expected a real number, got an object of type {ty}"))
+    })
+}
+
+/// A whole number ≥ 1.
+pub fn count(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<usize> {
+    let bad = || value_error(name, format!("expected a whole number ≥ 1, got {obj}"));
+    if obj.is_instance_of::<PyBool>() {
+        return Err(bad());
+    }
+    let n: i64 = obj.extract().map_err(|_| bad())?;
+    usize::try_from(n).ok().filter(|&n| n >= 1).ok_or_else(bad)
+}
+
+/// A task selection: `"none"`, `"along-tool-axis"`, `"normal-to-tool-axis"`,
+/// `"full"`, or the report's numbers 0 … 3.
+pub fn task(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<TaskSelection> {
+    let bad = || {
+        value_error(
+            name,
+            format!(
+                "expected 'none', 'along-tool-axis', 'normal-to-tool-axis', 'full' or 0, 1, 2, 3, got {}",
+                obj.repr().map(|r| r.to_string()).unwrap_or_default()
+            ),
+        )
+    };
+    if let Ok(s) = obj.extract::<String>() {
+        return match s.replace('_', "-").as_str() {
+            "none" => Ok(TaskSelection::None),
+            "along-tool-axis" => Ok(TaskSelection::AlongToolAxis),
+            "normal-to-tool-axis" => Ok(TaskSelection::NormalToToolAxis),
+            "full" => Ok(TaskSelection::Full),
+            _ => Err(bad()),
+        };
+    }
+    if obj.is_instance_of::<PyBool>() {
+        return Err(bad());
+    }
+    match obj.extract::<i64>().map_err(|_| bad())? {
+        0 => Ok(TaskSelection::None),
+        1 => Ok(TaskSelection::AlongToolAxis),
+        2 => Ok(TaskSelection::NormalToToolAxis),
+        3 => Ok(TaskSelection::Full),
+        _ => Err(bad()),
+    }
+}
+
+/// `"exact"`, `"finite-difference"` or `"finite-difference-filtered"`.
+pub fn rate_method(obj: &Bound<'_, PyAny>) -> PyResult<RateMethod> {
+    let s = obj.extract::<String>().unwrap_or_default();
+    match s.replace('_', "-").as_str() {
+        "exact" => Ok(RateMethod::Exact),
+        "finite-difference" => Ok(RateMethod::FiniteDifference),
+        "finite-difference-filtered" => Ok(RateMethod::FiniteDifferenceFiltered),
+        _ => Err(value_error(
+            "rates",
+            format!(
+                "expected 'exact', 'finite-difference' or 'finite-difference-filtered', got {}",
+                obj.repr().map(|r| r.to_string()).unwrap_or_default()
+            ),
+        )),
+    }
+}
+
+/// [`IkOptions`] from the IK keyword arguments in `kwargs` (defaults for the
+/// others), validated. `function` names the caller in the `TypeError` for an
+/// unknown keyword; `allowed` lists the caller's other keywords, which are skipped.
+pub fn ik_options(
+    kwargs: Option<&Bound<'_, PyDict>>,
+    function: &str,
+    allowed: &[&str],
+) -> PyResult<IkOptions> {
+    let mut o = IkOptions::default();
+    let Some(kwargs) = kwargs else {
+        return Ok(o);
+    };
+    for (key, value) in kwargs.iter() {
+        let key: String = key.extract()?;
+        match key.as_str() {
+            "orientation_task" => o.orientation = task(&value, &key)?,
+            "position_task" => o.position = task(&value, &key)?,
+            "step" => o.step = real(&value, &key)?,
+            "null_space_gain" => o.null_space_gain = real(&value, &key)?,
+            "max_iterations" => o.max_iterations = count(&value, &key)?,
+            "position_tolerance" => o.position_tolerance = real(&value, &key)?,
+            "orientation_tolerance" => o.orientation_tolerance = real(&value, &key)?,
+            k if allowed.contains(&k) => {}
+            k => {
+                return Err(PyTypeError::new_err(format!(
+                    "{function}() got an unexpected keyword argument '{k}' (the IK options are {})",
+                    IK_OPTIONS.join(", ")
+                )))
+            }
+        }
+    }
+    o.validate().map_err(crate::core_error)?;
+    Ok(o)
+}

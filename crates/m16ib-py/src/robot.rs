@@ -1,0 +1,512 @@
+//! `m16ib.Robot`: the core's immutable [`Robot`] and its algorithms on numpy
+//! arrays. Batches ((N, 6) inputs) run in Rust with the GIL released, across
+//! the rayon pool for large N.
+
+use m16ib_core::fk::pose as make_pose;
+use m16ib_core::robot::{NJ, NM};
+use m16ib_core::{Payload, Robot};
+use nalgebra::{Matrix3, Vector3, Vector6};
+use numpy::{PyArray, PyArray1, PyArrayMethods};
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arrays::{
+    matrix3, matrix4, new_array, rows3, rows4, rows6, same_shape,
+    value_error, vector3, vector6, States,
+};
+use crate::batch::{for_each_row, put, row6, BadRow};
+use crate::core_error;
+use crate::options::{ik_options, real};
+
+/// The FANUC M-16iB with a payload at the flange: kinematics, IK and inverse dynamics.
+///
+/// Build one with `Robot.m16ib(payload=2.0)`. Units: m, kg, rad, s, N·m.
+/// Arrays of joint values have shape (6,) for one state or (N, 6) for N states.
+#[pyclass(name = "Robot", module = "m16ib", frozen)]
+pub struct PyRobot {
+    pub robot: Robot,
+    pub payload: Payload,
+}
+
+fn internal(e: impl std::fmt::Display) -> PyErr {
+    PyRuntimeError::new_err(format!("m16ib internal error: {e}"))
+}
+
+/// "`name`: row k is not finite: [...]" for a refused batch row.
+fn bad_row_error(e: BadRow, inputs: &[(&str, &[f64])]) -> PyErr {
+    if e.overflow {
+        return value_error(
+            e.what,
+            format!(
+                "the result for row {} is not finite: the inputs of that row are too large",
+                e.row
+            ),
+        );
+    }
+    let values = inputs
+        .iter()
+        .find(|(n, _)| *n == e.what)
+        .map(|(_, x)| {
+            let r: Vec<String> = x[6 * e.row..6 * e.row + 6].iter().map(|v| v.to_string()).collect();
+            format!(": [{}]", r.join(", "))
+        })
+        .unwrap_or_default();
+    value_error(
+        e.what,
+        format!("every value must be finite (no NaN or infinity); row {} is not{values}", e.row),
+    )
+}
+
+/// A finite single state, or a `ValueError` naming it.
+fn finite6(name: &str, v: Vector6<f64>) -> PyResult<Vector6<f64>> {
+    if v.iter().all(|x| x.is_finite()) {
+        return Ok(v);
+    }
+    let r: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+    Err(value_error(
+        name,
+        format!("every value must be finite (no NaN or infinity), got [{}]", r.join(", ")),
+    ))
+}
+
+/// Values per state of [`PyRobot::inverse_dynamics`]: τ, then per member ω, ω̇, c, ċ, c̈, F, σ.
+const DYN_WIDTH: usize = NJ + NM * 7 * 3;
+
+impl PyRobot {
+    /// Runs a kernel of q on a (6,) or (N, 6) input: the result has shape
+    /// `out_shape` per state, with N in front for a batch.
+    fn map_q<'py, const W: usize>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out_shape: &[usize],
+        out_name: &'static str,
+        kernel: impl Fn(&Robot, &Vector6<f64>) -> [f64; W] + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let q = States::new(q, "q")?;
+        let robot = &self.robot;
+        match q.batch {
+            None => {
+                let v = kernel(robot, &finite6("q", q.single())?);
+                if !v.iter().all(|x| x.is_finite()) {
+                    return Err(value_error(out_name, "the result is not finite: q is too large"));
+                }
+                Ok(new_array(py, out_shape, v.to_vec())?.into_any())
+            }
+            Some(n) => {
+                let rows = q.rows();
+                let x: &[f64] = &rows;
+                let shape: Vec<usize> = std::iter::once(n).chain(out_shape.iter().copied()).collect();
+                let out = PyArray::<f64, _>::zeros(py, shape, false);
+                // SAFETY: `out` is new and no other reference to its data exists.
+                let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
+                py.detach(|| {
+                    for_each_row(W, o, |k, row| {
+                        put(row, &kernel(robot, &row6(x, k, "q")?), k, out_name)
+                    })
+                })
+                .map_err(|e| bad_row_error(e, &[("q", x)]))?;
+                Ok(out.into_any())
+            }
+        }
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// The M-16iB of the report carrying a payload at the flange (F_7).
+    ///
+    /// Args:
+    ///     payload: payload mass (kg), finite and ≥ 0. The report: a 2 kg block.
+    ///     payload_com: (3,) centre of mass of the payload from O_7, in F_7 (m); default 0.
+    ///     payload_inertia: (3, 3) symmetric inertia about that centre, in F_7 axes (kg·m²); default 0.
+    ///
+    /// DH rows, joint ranges (±170°, ±125°, ±230°, ±200°, ±140°, ±450°), joint
+    /// speeds and link inertias are those of the report's Annex A; gravity is
+    /// 9.81 m/s² along −z of the base.
+    #[staticmethod]
+    #[pyo3(signature = (payload = None, payload_com = None, payload_inertia = None))]
+    #[pyo3(text_signature = "(payload=2.0, payload_com=None, payload_inertia=None)")]
+    fn m16ib(
+        payload: Option<&Bound<'_, PyAny>>,
+        payload_com: Option<&Bound<'_, PyAny>>,
+        payload_inertia: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let mass = match payload {
+            Some(p) => real(p, "payload")?,
+            None => 2.0,
+        };
+        if !(mass.is_finite() && mass >= 0.0) {
+            return Err(value_error(
+                "payload",
+                format!("must be a finite mass ≥ 0 kg, got {mass}"),
+            ));
+        }
+        let com = match payload_com {
+            Some(c) => vector3(c, "payload_com")?,
+            None => Vector3::zeros(),
+        };
+        let inertia = match payload_inertia {
+            Some(i) => matrix3(i, "payload_inertia")?,
+            None => Matrix3::zeros(),
+        };
+        let payload = Payload::new(mass, com, inertia).map_err(core_error)?;
+        Ok(PyRobot {
+            robot: Robot::m16ib_with_payload(payload),
+            payload,
+        })
+    }
+
+    /// `Robot(...)` is `Robot.m16ib(...)`.
+    #[new]
+    #[pyo3(signature = (payload = None, payload_com = None, payload_inertia = None))]
+    fn new(
+        payload: Option<&Bound<'_, PyAny>>,
+        payload_com: Option<&Bound<'_, PyAny>>,
+        payload_inertia: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        Self::m16ib(payload, payload_com, payload_inertia)
+    }
+
+    fn __repr__(&self) -> String {
+        let p = &self.payload;
+        if p.com == Vector3::zeros() && p.inertia == Matrix3::zeros() {
+            format!("Robot.m16ib(payload={:?})", p.mass)
+        } else {
+            format!(
+                "Robot.m16ib(payload={:?}, payload_com={:?}, payload_inertia={:?})",
+                p.mass,
+                p.com.as_slice(),
+                rows3(&p.inertia)
+            )
+        }
+    }
+
+    /// Payload mass (kg).
+    #[getter]
+    fn payload(&self) -> f64 {
+        self.payload.mass
+    }
+
+    /// (3,) payload centre of mass from O_7, in F_7 (m).
+    #[getter]
+    fn payload_com<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.payload.com.as_slice())
+    }
+
+    /// (3, 3) payload inertia about its centre of mass, in F_7 axes (kg·m²).
+    #[getter]
+    fn payload_inertia<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(new_array(py, &[3, 3], rows3(&self.payload.inertia).to_vec())?.into_any())
+    }
+
+    /// Robot plus payload mass (kg).
+    #[getter]
+    fn total_mass(&self) -> f64 {
+        self.robot.total_mass()
+    }
+
+    /// (6,) lower joint limits θ_min (rad).
+    #[getter]
+    fn q_min<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.robot.q_min)
+    }
+
+    /// (6,) upper joint limits θ_max (rad).
+    #[getter]
+    fn q_max<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.robot.q_max)
+    }
+
+    /// (6,) maximum joint speeds (rad/s).
+    #[getter]
+    fn qd_max<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.robot.qd_max)
+    }
+
+    /// (3,) gravity in the base frame (m/s²): [0, 0, −9.81].
+    #[getter]
+    fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.robot.gravity.as_slice())
+    }
+
+    /// (6, 3) DH table, one row per member: a_i (m), b_i (m), α_i (rad).
+    #[getter]
+    fn dh<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = self.robot.dh.iter().flat_map(|r| [r.a, r.b, r.alpha]).collect();
+        Ok(new_array(py, &[NJ, 3], v)?.into_any())
+    }
+
+    /// (6,) mid-range (θ_min + θ_max)/2 of every joint (rad).
+    fn q_mid<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.robot.q_mid())
+    }
+
+    /// Pose of the flange frame F_7 in the base frame.
+    ///
+    /// Args:
+    ///     q: (6,) or (N, 6) joint angles θ (rad).
+    ///
+    /// Returns:
+    ///     (4, 4) or (N, 4, 4) homogeneous transform [[Q, p], [0, 1]]: rotation Q
+    ///     of F_7 and position p of its origin O_7 (m), both in the base frame.
+    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.map_q(py, q, &[4, 4], "fk", |r, q| rows4(&r.fk(q).to_homogeneous()))
+    }
+
+    /// Geometric Jacobian of O_7: the twist [ω; v] of F_7 (base frame) is J(θ) θ̇.
+    ///
+    /// Args:
+    ///     q: (6,) or (N, 6) joint angles θ (rad).
+    ///
+    /// Returns:
+    ///     (6, 6) or (N, 6, 6): rows ω (rad/s per rad/s) then v (m/s per rad/s),
+    ///     column i for joint i.
+    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.map_q(py, q, &[6, 6], "jacobian", |r, q| rows6(&r.jacobian(q)))
+    }
+
+    /// Inverse kinematics by the projected resolved-motion-rate algorithm.
+    ///
+    /// Args:
+    ///     pose: (4, 4) target pose of F_7 in the base frame (as `fk` returns);
+    ///         its rotation must be orthonormal with determinant +1 and its last row [0, 0, 0, 1].
+    ///     q0: (6,) start guess θ (rad); the solution is the branch it leads to.
+    ///     orientation_task, position_task: which components the task controls,
+    ///         'none', 'along-tool-axis', 'normal-to-tool-axis' or 'full'
+    ///         (or the report's 0, 1, 2, 3). Default 'full'.
+    ///     step: step factor λ in (0, 1] (1: a Newton step). Default 1.0.
+    ///     null_space_gain: gain κ ≥ 0 of the joint-limit gradient (acts only
+    ///         on components the task leaves free). Default 1.0.
+    ///     max_iterations: iteration limit ≥ 1. Default 100.
+    ///     position_tolerance: on the selected components (m). Default 1e-12.
+    ///     orientation_tolerance: on the selected components (rad). Default 1e-12.
+    ///
+    /// Returns:
+    ///     (6,) joint angles θ (rad) within the joint ranges.
+    ///
+    /// Raises:
+    ///     IkError: the loop did not converge (pose out of reach or near a
+    ///         singularity) or the solution lies outside a joint range.
+    ///     ValueError: a bad argument (its name starts the message).
+    #[pyo3(signature = (pose, q0, **options))]
+    fn ik<'py>(
+        &self,
+        py: Python<'py>,
+        pose: &Bound<'py, PyAny>,
+        q0: &Bound<'py, PyAny>,
+        options: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let opts = ik_options(options, "ik", &[])?;
+        let m = matrix4(pose, "pose")?;
+        let last = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]];
+        if last
+            .iter()
+            .zip([0.0, 0.0, 0.0, 1.0])
+            .any(|(a, b)| (a - b).abs() > 1e-9)
+        {
+            return Err(value_error(
+                "pose",
+                format!("the last row must be [0, 0, 0, 1], got {last:?}"),
+            ));
+        }
+        let target = make_pose(
+            m.fixed_view::<3, 3>(0, 0).into_owned(),
+            m.fixed_view::<3, 1>(0, 3).into_owned(),
+        );
+        let q0 = vector6(q0, "q0")?;
+        let robot = &self.robot;
+        let sol = py
+            .detach(|| robot.ik(&target, &q0, &opts))
+            .map_err(core_error)?;
+        Ok(PyArray1::from_slice(py, sol.q.as_slice()))
+    }
+
+    /// Motor torques by the Newton–Euler recursions (inverse dynamics).
+    ///
+    /// Args:
+    ///     q: (6,) or (N, 6) joint angles θ (rad).
+    ///     qd: joint rates θ̇ (rad/s), same shape as q.
+    ///     qdd: joint accelerations θ̈ (rad/s²), same shape as q.
+    ///
+    /// Returns:
+    ///     τ (N·m), the torques the motors apply, positive about each joint's z
+    ///     axis: (6,) for one state, (N, 6) for N states. A batch is computed in
+    ///     Rust with the GIL released, split across cores for N ≥ 4096.
+    fn rnea<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (q, qd, qdd) = (States::new(q, "q")?, States::new(qd, "qd")?, States::new(qdd, "qdd")?);
+        same_shape("q", &q, "qd", &qd)?;
+        same_shape("q", &q, "qdd", &qdd)?;
+        let robot = &self.robot;
+        match q.batch {
+            None => {
+                let tau = robot.rnea(
+                    &finite6("q", q.single())?,
+                    &finite6("qd", qd.single())?,
+                    &finite6("qdd", qdd.single())?,
+                );
+                if !tau.iter().all(|x| x.is_finite()) {
+                    return Err(value_error("rnea", "the torques are not finite: the inputs are too large"));
+                }
+                Ok(PyArray1::from_slice(py, tau.as_slice()).into_any())
+            }
+            Some(n) => {
+                let (rq, rqd, rqdd) = (q.rows(), qd.rows(), qdd.rows());
+                let (x, xd, xdd): (&[f64], &[f64], &[f64]) = (&rq, &rqd, &rqdd);
+                let out = PyArray::<f64, _>::zeros(py, [n, NJ], false);
+                // SAFETY: `out` is new and no other reference to its data exists.
+                let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
+                py.detach(|| {
+                    for_each_row(NJ, o, |k, row| {
+                        let tau = robot.rnea(&row6(x, k, "q")?, &row6(xd, k, "qd")?, &row6(xdd, k, "qdd")?);
+                        put(row, tau.as_slice(), k, "rnea")
+                    })
+                })
+                .map_err(|e| bad_row_error(e, &[("q", x), ("qd", xd), ("qdd", xdd)]))?;
+                Ok(out.into_any())
+            }
+        }
+    }
+
+    /// Torques and every member's state from the Newton–Euler recursions.
+    ///
+    /// Args: as `rnea`: q, qd, qdd of shape (6,) or (N, 6) (rad, rad/s, rad/s²).
+    ///
+    /// Returns:
+    ///     A `Dynamics` with tau (6,) or (N, 6) and, for the six links and the
+    ///     payload (member 7), arrays of shape (7, 3) or (N, 7, 3). Member i's
+    ///     ω, ω̇, c, ċ, c̈ are in F_{i+1}; F and σ (the force and moment member
+    ///     i−1 exerts on member i at O_i) are in F_i.
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<PyDynamics> {
+        let (q, qd, qdd) = (States::new(q, "q")?, States::new(qd, "qd")?, States::new(qdd, "qdd")?);
+        same_shape("q", &q, "qd", &qd)?;
+        same_shape("q", &q, "qdd", &qdd)?;
+        let robot = &self.robot;
+        let kernel = |a: &Vector6<f64>, b: &Vector6<f64>, c: &Vector6<f64>| {
+            let d = robot.inverse_dynamics(a, b, c);
+            let mut v = [0.0; DYN_WIDTH];
+            v[..NJ].copy_from_slice(d.tau.as_slice());
+            for (m, s) in d.members.iter().enumerate() {
+                for (j, x) in [s.omega, s.omega_dot, s.c, s.c_dot, s.c_ddot, s.f, s.sigma].iter().enumerate() {
+                    let at = NJ + (m * 7 + j) * 3;
+                    v[at..at + 3].copy_from_slice(x.as_slice());
+                }
+            }
+            v
+        };
+        let (n, flat) = match q.batch {
+            None => {
+                let v = kernel(
+                    &finite6("q", q.single())?,
+                    &finite6("qd", qd.single())?,
+                    &finite6("qdd", qdd.single())?,
+                );
+                if !v.iter().all(|x| x.is_finite()) {
+                    return Err(value_error(
+                        "inverse_dynamics",
+                        "the result is not finite: the inputs are too large",
+                    ));
+                }
+                (None, v.to_vec())
+            }
+            Some(n) => {
+                let (rq, rqd, rqdd) = (q.rows(), qd.rows(), qdd.rows());
+                let (x, xd, xdd): (&[f64], &[f64], &[f64]) = (&rq, &rqd, &rqdd);
+                let mut flat = vec![0.0; n * DYN_WIDTH];
+                py.detach(|| {
+                    for_each_row(DYN_WIDTH, &mut flat, |k, row| {
+                        let v = kernel(&row6(x, k, "q")?, &row6(xd, k, "qd")?, &row6(xdd, k, "qdd")?);
+                        put(row, &v, k, "inverse_dynamics")
+                    })
+                })
+                .map_err(|e| bad_row_error(e, &[("q", x), ("qd", xd), ("qdd", xdd)]))?;
+                (Some(n), flat)
+            }
+        };
+        PyDynamics::from_flat(py, n, &flat)
+    }
+}
+
+/// The result of `Robot.inverse_dynamics`: torques and every member's state.
+///
+/// Members are the six links and the payload (index 6). With N states every
+/// array has N in front.
+#[pyclass(name = "Dynamics", module = "m16ib", frozen)]
+pub struct PyDynamics {
+    /// (6,) motor torques τ (N·m).
+    #[pyo3(get)]
+    tau: Py<PyAny>,
+    /// (7, 3) angular velocity ω_i (rad/s), in F_{i+1}.
+    #[pyo3(get)]
+    omega: Py<PyAny>,
+    /// (7, 3) angular acceleration ω̇_i (rad/s²), in F_{i+1}.
+    #[pyo3(get)]
+    omega_dot: Py<PyAny>,
+    /// (7, 3) centre of mass c_i from the base origin (m), in F_{i+1} axes.
+    #[pyo3(get)]
+    c: Py<PyAny>,
+    /// (7, 3) centre-of-mass velocity ċ_i (m/s), in F_{i+1}.
+    #[pyo3(get)]
+    c_dot: Py<PyAny>,
+    /// (7, 3) centre-of-mass acceleration c̈_i with gravity folded in (m/s²), in F_{i+1}.
+    #[pyo3(get)]
+    c_ddot: Py<PyAny>,
+    /// (7, 3) force F_i on member i from member i−1 (N), in F_i.
+    #[pyo3(get)]
+    f: Py<PyAny>,
+    /// (7, 3) moment σ_i about O_i on member i from member i−1 (N·m), in F_i.
+    #[pyo3(get)]
+    sigma: Py<PyAny>,
+}
+
+impl PyDynamics {
+    fn from_flat(py: Python<'_>, n: Option<usize>, flat: &[f64]) -> PyResult<Self> {
+        let rows = n.unwrap_or(1);
+        let lead: Vec<usize> = n.into_iter().collect();
+        let shape = |tail: &[usize]| -> Vec<usize> { lead.iter().chain(tail).copied().collect() };
+        let tau: Vec<f64> = (0..rows)
+            .flat_map(|k| flat[k * DYN_WIDTH..k * DYN_WIDTH + NJ].iter().copied())
+            .collect();
+        let field = |j: usize| -> PyResult<Py<PyAny>> {
+            let v: Vec<f64> = (0..rows)
+                .flat_map(|k| {
+                    (0..NM).flat_map(move |m| {
+                        let at = k * DYN_WIDTH + NJ + (m * 7 + j) * 3;
+                        flat[at..at + 3].iter().copied()
+                    })
+                })
+                .collect();
+            Ok(new_array(py, &shape(&[NM, 3]), v)?.into_any().unbind())
+        };
+        Ok(PyDynamics {
+            tau: new_array(py, &shape(&[NJ]), tau)?.into_any().unbind(),
+            omega: field(0)?,
+            omega_dot: field(1)?,
+            c: field(2)?,
+            c_dot: field(3)?,
+            c_ddot: field(4)?,
+            f: field(5)?,
+            sigma: field(6)?,
+        })
+    }
+}
+
+#[pymethods]
+impl PyDynamics {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        format!("Dynamics(tau={})", self.tau.bind(py))
+    }
+}
