@@ -151,9 +151,10 @@ impl<'py> States<'py> {
 
     /// The values in row-major order, borrowed when the array is C-contiguous.
     pub fn rows(&self) -> Cow<'_, [f64]> {
+        // `as_slice` also accepts Fortran order: ask for C order explicitly.
         match self.array.as_slice() {
-            Ok(s) => Cow::Borrowed(s),
-            Err(_) => Cow::Owned(self.array.as_array().iter().copied().collect()),
+            Ok(s) if self.array.is_c_contiguous() => Cow::Borrowed(s),
+            _ => Cow::Owned(self.array.as_array().iter().copied().collect()),
         }
     }
 

@@ -311,6 +311,18 @@ impl PyRobot {
                 format!("the last row must be [0, 0, 0, 1], got {last:?}"),
             ));
         }
+        let rot = m.fixed_view::<3, 3>(0, 0).into_owned();
+        if (rot.transpose() * rot - Matrix3::identity()).amax() > 1e-9
+            || (rot.determinant() - 1.0).abs() > 1e-9
+        {
+            return Err(value_error(
+                "pose",
+                format!(
+                    "the rotation (upper-left 3×3 block) must be orthonormal with determinant +1, got {:?}",
+                    [rot.row(0), rot.row(1), rot.row(2)].map(|r| [r[0], r[1], r[2]])
+                ),
+            ));
+        }
         let target = make_pose(
             m.fixed_view::<3, 3>(0, 0).into_owned(),
             m.fixed_view::<3, 1>(0, 3).into_owned(),

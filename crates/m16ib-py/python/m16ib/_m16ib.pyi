@@ -1,0 +1,184 @@
+"""Type stubs of the extension module m16ib._m16ib (see the docstrings for details).
+
+Units: m, kg, rad, s, N·m. Joint arrays: (6,) for one state or (N, 6) for N
+states. Inputs may be any array-like of real numbers (converted to float64);
+bad shapes, NaN/inf values and non-numeric data raise ValueError naming the argument.
+"""
+
+import os
+from typing import Literal, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+F64Array = npt.NDArray[np.float64]
+Task = Union[Literal["none", "along-tool-axis", "normal-to-tool-axis", "full"], Literal[0, 1, 2, 3]]
+Rates = Literal["exact", "finite-difference", "finite-difference-filtered"]
+PathLike = Union[str, "os.PathLike[str]"]
+
+__version__: str
+REPORT_Q0: Tuple[float, float, float, float, float, float]
+"""The Annex's IK start guess t0 (rad); it leads to the report's joint branch."""
+REPORT_ORIENTATION: Tuple[Tuple[float, float, float], Tuple[float, float, float], Tuple[float, float, float]]
+"""The report's constant orientation Q_f of F7 (eq. 1), rows."""
+PARALLEL_MIN: int
+"""Batches of at least this many states are split across cores."""
+
+class IkError(ValueError):
+    """The IK cannot reach a pose (no convergence, or a solution outside a joint range)."""
+
+class Robot:
+    """The FANUC M-16iB of the report with a payload at the flange F7."""
+
+    def __init__(
+        self,
+        payload: float = 2.0,
+        payload_com: ArrayLike | None = None,
+        payload_inertia: ArrayLike | None = None,
+    ) -> None: ...
+    @staticmethod
+    def m16ib(
+        payload: float = 2.0,
+        payload_com: ArrayLike | None = None,
+        payload_inertia: ArrayLike | None = None,
+    ) -> Robot:
+        """payload: mass (kg) ≥ 0; payload_com: (3,) from O7 in F7 (m); payload_inertia: (3, 3) about the CoM in F7 (kg·m²)."""
+    @property
+    def payload(self) -> float:
+        """Payload mass (kg)."""
+    @property
+    def payload_com(self) -> F64Array:
+        """(3,) payload centre of mass from O7, in F7 (m)."""
+    @property
+    def payload_inertia(self) -> F64Array:
+        """(3, 3) payload inertia about its centre of mass, in F7 axes (kg·m²)."""
+    @property
+    def total_mass(self) -> float:
+        """Robot plus payload (kg)."""
+    @property
+    def q_min(self) -> F64Array:
+        """(6,) lower joint limits (rad)."""
+    @property
+    def q_max(self) -> F64Array:
+        """(6,) upper joint limits (rad)."""
+    @property
+    def qd_max(self) -> F64Array:
+        """(6,) joint speed limits (rad/s)."""
+    @property
+    def gravity(self) -> F64Array:
+        """(3,) gravity in the base frame (m/s²)."""
+    @property
+    def dh(self) -> F64Array:
+        """(6, 3) DH table: a (m), b (m), α (rad) per member."""
+    def q_mid(self) -> F64Array:
+        """(6,) mid-range of every joint (rad)."""
+    def fk(self, q: ArrayLike) -> F64Array:
+        """q (6,) or (N, 6) rad -> (4, 4) or (N, 4, 4) pose of F7 in the base frame (m)."""
+    def jacobian(self, q: ArrayLike) -> F64Array:
+        """q (6,) or (N, 6) rad -> (6, 6) or (N, 6, 6) geometric Jacobian of O7, rows ω then v (base frame)."""
+    def ik(
+        self,
+        pose: ArrayLike,
+        q0: ArrayLike,
+        *,
+        orientation_task: Task = "full",
+        position_task: Task = "full",
+        step: float = 1.0,
+        null_space_gain: float = 1.0,
+        max_iterations: int = 100,
+        position_tolerance: float = 1e-12,
+        orientation_tolerance: float = 1e-12,
+    ) -> F64Array:
+        """pose (4, 4), q0 (6,) rad -> (6,) rad. Raises IkError when the pose cannot be reached."""
+    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> F64Array:
+        """q, qd, qdd (6,) or (N, 6) in rad, rad/s, rad/s² -> τ (6,) or (N, 6) in N·m."""
+    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Dynamics:
+        """As rnea, with every member's state."""
+
+class Dynamics:
+    """Result of Robot.inverse_dynamics; member arrays are (7, 3) or (N, 7, 3) (six links, then the payload)."""
+
+    @property
+    def tau(self) -> F64Array:
+        """(6,) or (N, 6) motor torques (N·m)."""
+    @property
+    def omega(self) -> F64Array:
+        """ω_i (rad/s) in F_{i+1}."""
+    @property
+    def omega_dot(self) -> F64Array:
+        """ω̇_i (rad/s²) in F_{i+1}."""
+    @property
+    def c(self) -> F64Array:
+        """Centre of mass c_i from the base origin (m), in F_{i+1} axes."""
+    @property
+    def c_dot(self) -> F64Array:
+        """ċ_i (m/s) in F_{i+1}."""
+    @property
+    def c_ddot(self) -> F64Array:
+        """c̈_i with gravity folded in (m/s²), in F_{i+1}."""
+    @property
+    def f(self) -> F64Array:
+        """Force F_i on member i from member i−1 (N), in F_i."""
+    @property
+    def sigma(self) -> F64Array:
+        """Moment σ_i about O_i on member i from member i−1 (N·m), in F_i."""
+
+class Trajectory:
+    """A sampled joint trajectory with its torques (read-only arrays)."""
+
+    @property
+    def dt(self) -> float:
+        """Sample period (s)."""
+    @property
+    def t(self) -> F64Array:
+        """(N,) time (s)."""
+    @property
+    def q(self) -> F64Array:
+        """(N, 6) joint angles (rad)."""
+    @property
+    def qd(self) -> F64Array:
+        """(N, 6) joint rates (rad/s)."""
+    @property
+    def qdd(self) -> F64Array:
+        """(N, 6) joint accelerations (rad/s²)."""
+    @property
+    def tau(self) -> F64Array:
+        """(N, 6) motor torques (N·m)."""
+    @property
+    def ik_iterations(self) -> npt.NDArray[np.uint64]:
+        """(N,) IK iterations per sample."""
+    def __len__(self) -> int: ...
+    def to_trj_string(self) -> str:
+        """The report's .trj text."""
+    def to_csv_string(self) -> str:
+        """The lift.csv text (shortest round-trip decimals)."""
+    def write_trj(self, path: PathLike) -> None:
+        """Writes the .trj file atomically. Raises OSError."""
+    def write_csv(self, path: PathLike) -> None:
+        """Writes lift.csv atomically. Raises OSError."""
+    def summary(self) -> str:
+        """Per-joint peak torque, speed against its limit, and range margin."""
+    def within_limits(self) -> bool:
+        """True when every speed is within its limit and every angle within its range."""
+
+def lift(
+    mass: float = 2.0,
+    height: float = 0.2,
+    time: float = 10.0,
+    dt: float = 0.04,
+    *,
+    start: ArrayLike = (-0.2, 0.6, 0.38),
+    direction: ArrayLike = (0.0, 0.0, 1.0),
+    orientation: ArrayLike | None = None,
+    q0: ArrayLike | None = None,
+    rates: Rates = "exact",
+    orientation_task: Task = "full",
+    position_task: Task = "full",
+    step: float = 1.0,
+    null_space_gain: float = 1.0,
+    max_iterations: int = 100,
+    position_tolerance: float = 1e-12,
+    orientation_tolerance: float = 1e-12,
+) -> Trajectory:
+    """Plans the report's lift (mass kg, height m, time s, dt s) and computes its torques."""

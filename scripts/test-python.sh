@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Builds the m16ib Python package into .venv and runs its pytest suite.
+#
+#   scripts/test-python.sh [pytest args...]
+#
+# Needs only python3 (≥ 3.9, with venv and pip) and cargo: it creates .venv
+# if missing, installs maturin, numpy and pytest from PyPI into it, builds and
+# installs ./crates/m16ib-py exactly as a user would (`pip install`, release
+# build), then runs `pytest tests/python`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+VENV="${M16IB_VENV:-.venv}"
+case "$VENV" in /*) ;; *) VENV="$PWD/$VENV" ;; esac
+if [ ! -x "$VENV/bin/python" ]; then
+    python3 -m venv "$VENV"
+fi
+PY="$VENV/bin/python"
+export PATH="$VENV/bin:$PATH"  # the build backend runs the venv's maturin
+"$PY" -m pip install --quiet --upgrade pip
+"$PY" -m pip install --quiet "maturin>=1.9,<2" numpy pytest
+# --no-build-isolation: build with the maturin just installed instead of fetching it again.
+"$PY" -m pip install --quiet --force-reinstall --no-deps --no-build-isolation ./crates/m16ib-py
+exec "$PY" -m pytest tests/python "$@"
