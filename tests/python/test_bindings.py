@@ -292,3 +292,26 @@ def test_package_ships_type_stubs():
     stub = (root / "_m16ib.pyi").read_text()
     for name in ("class Robot", "def rnea", "def lift", "class Trajectory", "class IkError"):
         assert name in stub
+
+
+def test_batch_rnea_releases_the_gil(robot, rng):
+    """While a large batch runs in another thread, this thread keeps running
+    Python: its longest pause is much shorter than the call."""
+    import threading
+    import time
+
+    n = 400_000
+    q = random_states(rng, robot, n)
+    t0 = time.perf_counter()
+    robot.rnea(q, q, q)
+    call = time.perf_counter() - t0
+    done = []
+    worker = threading.Thread(target=lambda: done.append(robot.rnea(q, q, q)))
+    worker.start()
+    last, pause = time.perf_counter(), 0.0
+    while worker.is_alive():
+        now = time.perf_counter()
+        pause, last = max(pause, now - last), now
+    worker.join()
+    assert done[0].shape == (n, 6)
+    assert pause < 0.5 * call, (pause, call)

@@ -8,9 +8,9 @@
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
 use std::borrow::Cow;
 
-use numpy::ndarray::{Array, ArrayViewD, IxDyn};
+use numpy::ndarray::{ArrayViewD, IxDyn};
 use numpy::{
-    PyArray, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
+    PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
     PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -181,9 +181,31 @@ pub fn same_shape(first_name: &str, first: &States<'_>, name: &str, other: &Stat
 
 /// A new float64 array of `shape` holding `data` (row-major).
 pub fn new_array<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let a = Array::from_shape_vec(IxDyn(shape), data)
-        .map_err(|e| PyRuntimeError::new_err(format!("internal error: {e}")))?;
-    Ok(PyArray::from_owned_array(py, a))
+    let a = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
+    // SAFETY: `a` is new, C-contiguous, and no other reference to its data exists.
+    let out = unsafe { a.as_slice_mut() }.map_err(|e| PyRuntimeError::new_err(format!("internal error: {e}")))?;
+    if out.len() != data.len() {
+        return Err(PyRuntimeError::new_err("internal error: array size"));
+    }
+    out.copy_from_slice(&data);
+    Ok(a)
+}
+
+/// The fast path for one state: the six values of a float64 ndarray of shape
+/// (6,), read in place; `None` for anything else (which takes the general path).
+///
+/// It skips rust-numpy's borrow tracking, which costs more than the dynamics
+/// of one state. SAFETY: the GIL is held and the values are copied out at
+/// once, before any Python code can run; this extension never creates a
+/// mutable borrow of an input array.
+#[inline]
+pub fn fast6(obj: &Bound<'_, PyAny>) -> Option<Vector6<f64>> {
+    let a = obj.cast::<PyArray1<f64>>().ok()?;
+    if a.len() != 6 {
+        return None;
+    }
+    let v = unsafe { a.as_array() };
+    Some(Vector6::from_iterator(v.iter().copied()))
 }
 
 /// Row-major values of a 4×4 matrix.

@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays::{
-    matrix3, matrix4, new_array, rows3, rows4, rows6, same_shape,
+    fast6, matrix3, matrix4, new_array, rows3, rows4, rows6, same_shape,
     value_error, vector3, vector6, States,
 };
 use crate::batch::{for_each_row, put, row6, BadRow};
@@ -84,8 +84,15 @@ impl PyRobot {
         out_name: &'static str,
         kernel: impl Fn(&Robot, &Vector6<f64>) -> [f64; W] + Sync,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let q = States::new(q, "q")?;
         let robot = &self.robot;
+        if let Some(v) = fast6(q) {
+            let v = kernel(robot, &finite6("q", v)?);
+            if !v.iter().all(|x| x.is_finite()) {
+                return Err(value_error(out_name, "the result is not finite: q is too large"));
+            }
+            return Ok(new_array(py, out_shape, v.to_vec())?.into_any());
+        }
+        let q = States::new(q, "q")?;
         match q.batch {
             None => {
                 let v = kernel(robot, &finite6("q", q.single())?);
@@ -353,10 +360,17 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let robot = &self.robot;
+        if let (Some(a), Some(b), Some(c)) = (fast6(q), fast6(qd), fast6(qdd)) {
+            let tau = robot.rnea(&finite6("q", a)?, &finite6("qd", b)?, &finite6("qdd", c)?);
+            if !tau.iter().all(|x| x.is_finite()) {
+                return Err(value_error("rnea", "the torques are not finite: the inputs are too large"));
+            }
+            return Ok(PyArray1::from_slice(py, tau.as_slice()).into_any());
+        }
         let (q, qd, qdd) = (States::new(q, "q")?, States::new(qd, "qd")?, States::new(qdd, "qdd")?);
         same_shape("q", &q, "qd", &qd)?;
         same_shape("q", &q, "qdd", &qdd)?;
-        let robot = &self.robot;
         match q.batch {
             None => {
                 let tau = robot.rnea(
