@@ -14,6 +14,7 @@ Measures (best of several repeats):
 import argparse
 import os
 import platform
+import time
 import timeit
 
 import numpy as np
@@ -21,9 +22,15 @@ import numpy as np
 import m16ib
 
 
-def best_ns(stmt, number, repeat=7):
+def best_ns(stmt, number, repeat=7, timer=time.perf_counter):
     """Best time of one call of `stmt` (ns), over `repeat` runs of `number` calls."""
-    return min(timeit.repeat(stmt, number=number, repeat=repeat)) / number * 1e9
+    return min(timeit.repeat(stmt, number=number, repeat=repeat, timer=timer)) / number * 1e9
+
+
+def cpu_ns(stmt, number, repeat=7):
+    """As best_ns, in CPU time of this process (all its threads): robust to other
+    processes sharing the cores, where wall time is not."""
+    return best_ns(stmt, number, repeat, timer=time.process_time)
 
 
 def pinocchio_model(pin, robot):
@@ -59,7 +66,8 @@ def main():
 
     print(f"m16ib {m16ib.__version__}, numpy {np.__version__}, Python {platform.python_version()}")
     print(f"machine: {platform.machine()}, {os.cpu_count()} logical CPUs, "
-          f"RAYON_NUM_THREADS={os.environ.get('RAYON_NUM_THREADS', 'unset')}")
+          f"RAYON_NUM_THREADS={os.environ.get('RAYON_NUM_THREADS', 'unset')}, "
+          f"load average {os.getloadavg()[0]:.2f} (wall times need an idle machine)")
 
     robot = m16ib.Robot.m16ib(payload=2.0)
     rng = np.random.default_rng(1)
@@ -69,14 +77,16 @@ def main():
     qdd = rng.normal(scale=5.0, size=(n, 6))
 
     robot.rnea(q, qd, qdd)  # warm up the thread pool and the pages
-    batch = best_ns(lambda: robot.rnea(q, qd, qdd), number=1, repeat=7) / n
-    print(f"rnea, {n} states in one call: {batch:8.1f} ns/state")
+    batch = best_ns(lambda: robot.rnea(q, qd, qdd), number=1) / n
+    batch_cpu = cpu_ns(lambda: robot.rnea(q, qd, qdd), number=1) / n
+    print(f"rnea, {n} states in one call: {batch:8.1f} ns/state wall, {batch_cpu:8.1f} ns/state CPU (all threads)")
 
     q1, qd1, qdd1 = q[0].copy(), qd[0].copy(), qdd[0].copy()
     single = best_ns(lambda: robot.rnea(q1, qd1, qdd1), number=args.calls)
-    print(f"rnea, one state per call:     {single:8.1f} ns/call")
-    fk = best_ns(lambda: robot.fk(q1), number=args.calls)
-    print(f"fk, one state per call:       {fk:8.1f} ns/call")
+    single_cpu = cpu_ns(lambda: robot.rnea(q1, qd1, qdd1), number=args.calls)
+    print(f"rnea, one state per call:     {single:8.1f} ns/call wall,  {single_cpu:8.1f} ns/call CPU")
+    fk = cpu_ns(lambda: robot.fk(q1), number=args.calls)
+    print(f"fk, one state per call:       {fk:8.1f} ns/call CPU")
 
     try:
         import pinocchio as pin
@@ -86,7 +96,8 @@ def main():
     model = pinocchio_model(pin, robot)
     data = model.createData()
     pin_single = best_ns(lambda: pin.rnea(model, data, q1, qd1, qdd1), number=args.calls)
-    print(f"pinocchio {pin.__version__} rnea, one state per call: {pin_single:8.1f} ns/call")
+    pin_cpu = cpu_ns(lambda: pin.rnea(model, data, q1, qd1, qdd1), number=args.calls)
+    print(f"pinocchio {pin.__version__} rnea, one state per call: {pin_single:8.1f} ns/call wall, {pin_cpu:8.1f} ns/call CPU")
     k = min(n, 10_000)
     diff = max(np.abs(pin.rnea(model, data, q[j], qd[j], qdd[j]) - robot.rnea(q[j], qd[j], qdd[j])).max()
                for j in range(k))

@@ -126,14 +126,35 @@ def test_base_carries_the_total_weight_at_rest(robot, rng):
         np.testing.assert_allclose(np.linalg.norm(d.c_ddot[6]), 9.81, rtol=1e-12)
 
 
+def assert_same_bits(a, b):
+    assert a.shape == b.shape and a.dtype == b.dtype == np.float64
+    same = a.view(np.uint64) == b.view(np.uint64)
+    assert same.all(), f"{(~same).sum()} values differ, first at {np.argwhere(~same)[0]}"
+
+
 def test_rnea_batch_equals_per_state_calls(robot, rng):
-    for n in (1, 7, m16ib.PARALLEL_MIN + 1000):  # sequential and rayon paths
+    """The batch (lane-parallel, multi-threaded) gives the core's rnea bit for bit."""
+    for n in (1, 7, 8, 1029, m16ib.PARALLEL_MIN + 1001):  # remainders, one chunk, rayon
         q = random_states(rng, robot, n)
-        qd, qdd = rng.normal(size=(2, n, 6))
+        qd, qdd = rng.normal(scale=3.0, size=(2, n, 6))
         tau = robot.rnea(q, qd, qdd)
-        assert tau.shape == (n, 6) and tau.dtype == np.float64
+        assert tau.shape == (n, 6)
         loop = np.array([robot.rnea(q[k], qd[k], qdd[k]) for k in range(n)])
-        np.testing.assert_array_equal(tau, loop)
+        assert_same_bits(tau, loop)
+
+
+def test_rnea_batch_bits_at_every_scale(robot, rng):
+    """Tiny, zero, negative-zero, huge and far-out-of-range values: still bit for bit."""
+    n = 4000
+    scale = 10.0 ** rng.integers(-300, 60, size=(3, n, 6))
+    q, qd, qdd = rng.normal(size=(3, n, 6)) * scale
+    q[::7] = 0.0
+    qd[1::5] = -0.0
+    qdd[2::3] = 0.0
+    q[3::11, 2] = 1e6
+    tau = robot.rnea(q, qd, qdd)
+    loop = np.array([robot.rnea(q[k], qd[k], qdd[k]) for k in range(n)])
+    assert_same_bits(tau, loop)
 
 
 def test_rnea_empty_batch(robot):

@@ -37,12 +37,22 @@ pub fn for_each_row<F>(width: usize, out: &mut [f64], kernel: F) -> Result<(), B
 where
     F: Fn(usize, &mut [f64]) -> Result<(), BadRow> + Sync,
 {
-    let n = out.len() / width;
-    let chunk = |c: usize, rows: &mut [f64]| -> Option<BadRow> {
+    for_each_chunk(width, out, |first, rows| {
         rows.chunks_exact_mut(width)
             .enumerate()
-            .find_map(|(j, row)| kernel(c * CHUNK + j, row).err())
-    };
+            .try_for_each(|(j, row)| kernel(first + j, row))
+    })
+}
+
+/// Calls `kernel(first_row, rows)` on consecutive chunks of up to 1024 rows of
+/// `out` (rows of `width` values), across the rayon pool when there are at
+/// least [`PARALLEL_MIN`] rows. Returns the lowest refused row.
+pub fn for_each_chunk<F>(width: usize, out: &mut [f64], kernel: F) -> Result<(), BadRow>
+where
+    F: Fn(usize, &mut [f64]) -> Result<(), BadRow> + Sync,
+{
+    let n = out.len() / width;
+    let chunk = |c: usize, rows: &mut [f64]| kernel(c * CHUNK, rows).err();
     let first = if n >= PARALLEL_MIN {
         out.par_chunks_mut(width * CHUNK)
             .enumerate()

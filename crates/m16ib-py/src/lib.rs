@@ -15,6 +15,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod batch;
 mod options;
+mod rnea_lanes;
 mod robot;
 mod trajectory;
 

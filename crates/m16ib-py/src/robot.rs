@@ -15,7 +15,8 @@ use crate::arrays::{
     fast6, matrix3, matrix4, new_array, rows3, rows4, rows6, same_shape,
     value_error, vector3, vector6, States,
 };
-use crate::batch::{for_each_row, put, row6, BadRow};
+use crate::batch::{for_each_chunk, for_each_row, put, row6, BadRow};
+use crate::rnea_lanes;
 use crate::core_error;
 use crate::options::{ik_options, real};
 
@@ -389,10 +390,22 @@ impl PyRobot {
                 let out = PyArray::<f64, _>::zeros(py, [n, NJ], false);
                 // SAFETY: `out` is new and no other reference to its data exists.
                 let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
+                let consts = rnea_lanes::Consts::new(robot);
                 py.detach(|| {
-                    for_each_row(NJ, o, |k, row| {
-                        let tau = robot.rnea(&row6(x, k, "q")?, &row6(xd, k, "qd")?, &row6(xdd, k, "qdd")?);
-                        put(row, tau.as_slice(), k, "rnea")
+                    for_each_chunk(NJ, o, |first, tau| {
+                        let rows = first * NJ..first * NJ + tau.len();
+                        let (q, qd, qdd) = (&x[rows.clone()], &xd[rows.clone()], &xdd[rows]);
+                        // Refuse the chunk's first non-finite row before computing.
+                        for j in 0..tau.len() / NJ {
+                            row6(q, j, "q").and(row6(qd, j, "qd")).and(row6(qdd, j, "qdd")).map_err(
+                                |e| BadRow { row: first + j, ..e },
+                            )?;
+                        }
+                        rnea_lanes::rnea_rows(robot, &consts, q, qd, qdd, tau);
+                        match tau.iter().position(|t| !t.is_finite()) {
+                            Some(p) => Err(BadRow::overflow(first + p / NJ, "rnea")),
+                            None => Ok(()),
+                        }
                     })
                 })
                 .map_err(|e| bad_row_error(e, &[("q", x), ("qd", xd), ("qdd", xdd)]))?;
