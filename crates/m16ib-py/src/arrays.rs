@@ -10,8 +10,8 @@ use std::borrow::Cow;
 
 use numpy::ndarray::{ArrayViewD, IxDyn};
 use numpy::{
-    PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
-    PyUntypedArray, PyUntypedArrayMethods,
+    PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray,
+    PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -39,7 +39,10 @@ pub fn shape_str(shape: &[usize]) -> String {
 /// `obj` as a read-only float64 array: borrowed when it already is one, else
 /// converted by `numpy.asarray` (dtype kinds f, i, u only: no bool, complex,
 /// string or object arrays).
-pub fn f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+pub fn f64_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         return a.try_readonly().map_err(|e| value_error(name, e));
     }
@@ -78,7 +81,10 @@ pub fn check_finite(name: &str, view: &ArrayViewD<'_, f64>) -> PyResult<()> {
         return Ok(());
     }
     let msg = if view.len() <= 16 {
-        format!("every value must be finite (no NaN or infinity), got {}", list_str(view.iter()))
+        format!(
+            "every value must be finite (no NaN or infinity), got {}",
+            list_str(view.iter())
+        )
     } else {
         let k = view.iter().position(|x| !x.is_finite()).unwrap_or(0);
         format!("every value must be finite (no NaN or infinity); flat element {k} is not")
@@ -93,7 +99,11 @@ pub fn fixed(obj: &Bound<'_, PyAny>, name: &str, shape: &[usize]) -> PyResult<Ve
     if view.shape() != shape {
         return Err(value_error(
             name,
-            format!("expected shape {}, got {}", shape_str(shape), shape_str(view.shape())),
+            format!(
+                "expected shape {}, got {}",
+                shape_str(shape),
+                shape_str(view.shape())
+            ),
         ));
     }
     check_finite(name, &view)?;
@@ -165,7 +175,12 @@ impl<'py> States<'py> {
 }
 
 /// Requires `other` to have the shape of `first` (named `first_name`).
-pub fn same_shape(first_name: &str, first: &States<'_>, name: &str, other: &States<'_>) -> PyResult<()> {
+pub fn same_shape(
+    first_name: &str,
+    first: &States<'_>,
+    name: &str,
+    other: &States<'_>,
+) -> PyResult<()> {
     if first.shape() != other.shape() {
         return Err(value_error(
             name,
@@ -180,10 +195,15 @@ pub fn same_shape(first_name: &str, first: &States<'_>, name: &str, other: &Stat
 }
 
 /// A new float64 array of `shape` holding `data` (row-major).
-pub fn new_array<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+pub fn new_array<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+    data: Vec<f64>,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let a = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
     // SAFETY: `a` is new, C-contiguous, and no other reference to its data exists.
-    let out = unsafe { a.as_slice_mut() }.map_err(|e| PyRuntimeError::new_err(format!("internal error: {e}")))?;
+    let out = unsafe { a.as_slice_mut() }
+        .map_err(|e| PyRuntimeError::new_err(format!("internal error: {e}")))?;
     if out.len() != data.len() {
         return Err(PyRuntimeError::new_err("internal error: array size"));
     }

@@ -22,12 +22,20 @@ pub struct BadRow {
 impl BadRow {
     /// Row `row` of input `what` holds a NaN or an infinity.
     pub fn input(row: usize, what: &'static str) -> Self {
-        BadRow { row, what, overflow: false }
+        BadRow {
+            row,
+            what,
+            overflow: false,
+        }
     }
 
     /// Row `row` of output `what` overflowed.
     pub fn overflow(row: usize, what: &'static str) -> Self {
-        BadRow { row, what, overflow: true }
+        BadRow {
+            row,
+            what,
+            overflow: true,
+        }
     }
 }
 

@@ -32,7 +32,9 @@ pub(crate) fn core_error(e: Error) -> PyErr {
     let msg = e.to_string();
     match (&e, e.root()) {
         (Error::Io { path, source }, _) => match source.raw_os_error() {
-            Some(errno) => PyOSError::new_err((errno, source.to_string(), path.display().to_string())),
+            Some(errno) => {
+                PyOSError::new_err((errno, source.to_string(), path.display().to_string()))
+            }
             None => PyOSError::new_err(msg),
         },
         (_, Error::IkNotConverged { .. } | Error::JointOutOfRange { .. }) => IkError::new_err(msg),

@@ -24,7 +24,10 @@ pub const IK_OPTIONS: [&str; 7] = [
 /// A real number (Python float or int, numpy scalar, anything with `__float__`).
 pub fn real(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
     if obj.is_instance_of::<PyString>() {
-        return Err(value_error(name, format!("expected a real number, got the string {obj:?}")));
+        return Err(value_error(
+            name,
+            format!("expected a real number, got the string {obj:?}"),
+        ));
     }
     obj.extract::<f64>().map_err(|_| {
         let ty = obj
@@ -32,7 +35,10 @@ pub fn real(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
             .name()
             .map(|n| n.to_string())
             .unwrap_or_else(|_| "?".into());
-        value_error(name, format!("expected a real number, got an object of type {ty}"))
+        value_error(
+            name,
+            format!("expected a real number, got an object of type {ty}"),
+        )
     })
 }
 

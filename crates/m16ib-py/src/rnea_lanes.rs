@@ -33,6 +33,7 @@ impl<const L: usize> V<L> {
 
 macro_rules! lane_op {
     ($tr:ident, $f:ident, $op:tt) => {
+        #[allow(clippy::assign_op_pattern)]
         impl<const L: usize> $tr for V<L> {
             type Output = Self;
             #[inline(always)]
@@ -54,6 +55,7 @@ lane_op!(Mul, mul, *);
 impl<const L: usize> Mul<V<L>> for f64 {
     type Output = V<L>;
     #[inline(always)]
+    #[allow(clippy::assign_op_pattern)]
     fn mul(self, o: V<L>) -> V<L> {
         let mut r = o.0;
         for x in r.iter_mut() {
@@ -235,13 +237,19 @@ fn lanes<const L: usize>(
     for i in (0..NM).rev() {
         let (qi, ai) = member(i);
         let (m, cdd_i) = (k.mass[i], cdd_all[i]);
-        let f_i = mv(&qi, add3([m * cdd_i[0], m * cdd_i[1], m * cdd_i[2]], f_next)); // eqs. (12)–(13)
+        let f_i = mv(
+            &qi,
+            add3([m * cdd_i[0], m * cdd_i[1], m * cdd_i[2]], f_next),
+        ); // eqs. (12)–(13)
         let (om, omd, inertia) = (w_all[i], wd_all[i], &k.inertia[i]);
         let h_dot = add3(cmv(inertia, omd), cross(om, cmv(inertia, om))); // eq. (17)
         let sigma_i = mv(
             &qi,
             add3(
-                add3(add3(h_dot, cross_ca(k.mass_rho[i], cdd_i)), cross(mtv(&qi, ai), f_next)),
+                add3(
+                    add3(h_dot, cross_ca(k.mass_rho[i], cdd_i)),
+                    cross(mtv(&qi, ai), f_next),
+                ),
                 sigma_next,
             ),
         ); // eq. (16)
@@ -255,7 +263,14 @@ fn lanes<const L: usize>(
 
 /// τ for row-major (n, 6) slices, L rows at a time; the last n mod L rows by the core's `rnea`.
 #[inline(always)]
-fn rows<const L: usize>(robot: &Robot, k: &Consts, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+fn rows<const L: usize>(
+    robot: &Robot,
+    k: &Consts,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) {
     let n = tau.len() / NJ;
     let full = n / L * L;
     for g in (0..full).step_by(L) {
@@ -284,13 +299,27 @@ fn rows<const L: usize>(robot: &Robot, k: &Consts, q: &[f64], qd: &[f64], qdd: &
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-unsafe fn rows_avx512(robot: &Robot, k: &Consts, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+unsafe fn rows_avx512(
+    robot: &Robot,
+    k: &Consts,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) {
     rows::<8>(robot, k, q, qd, qdd, tau)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn rows_avx2(robot: &Robot, k: &Consts, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+unsafe fn rows_avx2(
+    robot: &Robot,
+    k: &Consts,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) {
     rows::<4>(robot, k, q, qd, qdd, tau)
 }
 

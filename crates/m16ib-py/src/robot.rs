@@ -12,13 +12,13 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays::{
-    fast6, matrix3, matrix4, new_array, rows3, rows4, rows6, same_shape,
-    value_error, vector3, vector6, States,
+    fast6, matrix3, matrix4, new_array, rows3, rows4, rows6, same_shape, value_error, vector3,
+    vector6, States,
 };
 use crate::batch::{for_each_chunk, for_each_row, put, row6, BadRow};
-use crate::rnea_lanes;
 use crate::core_error;
 use crate::options::{ik_options, real};
+use crate::rnea_lanes;
 
 /// The FANUC M-16iB with a payload at the flange: kinematics, IK and inverse dynamics.
 ///
@@ -49,13 +49,19 @@ fn bad_row_error(e: BadRow, inputs: &[(&str, &[f64])]) -> PyErr {
         .iter()
         .find(|(n, _)| *n == e.what)
         .map(|(_, x)| {
-            let r: Vec<String> = x[6 * e.row..6 * e.row + 6].iter().map(|v| v.to_string()).collect();
+            let r: Vec<String> = x[6 * e.row..6 * e.row + 6]
+                .iter()
+                .map(|v| v.to_string())
+                .collect();
             format!(": [{}]", r.join(", "))
         })
         .unwrap_or_default();
     value_error(
         e.what,
-        format!("every value must be finite (no NaN or infinity); row {} is not{values}", e.row),
+        format!(
+            "every value must be finite (no NaN or infinity); row {} is not{values}",
+            e.row
+        ),
     )
 }
 
@@ -67,7 +73,10 @@ fn finite6(name: &str, v: Vector6<f64>) -> PyResult<Vector6<f64>> {
     let r: Vec<String> = v.iter().map(|x| x.to_string()).collect();
     Err(value_error(
         name,
-        format!("every value must be finite (no NaN or infinity), got [{}]", r.join(", ")),
+        format!(
+            "every value must be finite (no NaN or infinity), got [{}]",
+            r.join(", ")
+        ),
     ))
 }
 
@@ -89,7 +98,10 @@ impl PyRobot {
         if let Some(v) = fast6(q) {
             let v = kernel(robot, &finite6("q", v)?);
             if !v.iter().all(|x| x.is_finite()) {
-                return Err(value_error(out_name, "the result is not finite: q is too large"));
+                return Err(value_error(
+                    out_name,
+                    "the result is not finite: q is too large",
+                ));
             }
             return Ok(new_array(py, out_shape, v.to_vec())?.into_any());
         }
@@ -98,14 +110,19 @@ impl PyRobot {
             None => {
                 let v = kernel(robot, &finite6("q", q.single())?);
                 if !v.iter().all(|x| x.is_finite()) {
-                    return Err(value_error(out_name, "the result is not finite: q is too large"));
+                    return Err(value_error(
+                        out_name,
+                        "the result is not finite: q is too large",
+                    ));
                 }
                 Ok(new_array(py, out_shape, v.to_vec())?.into_any())
             }
             Some(n) => {
                 let rows = q.rows();
                 let x: &[f64] = &rows;
-                let shape: Vec<usize> = std::iter::once(n).chain(out_shape.iter().copied()).collect();
+                let shape: Vec<usize> = std::iter::once(n)
+                    .chain(out_shape.iter().copied())
+                    .collect();
                 let out = PyArray::<f64, _>::zeros(py, shape, false);
                 // SAFETY: `out` is new and no other reference to its data exists.
                 let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
@@ -242,7 +259,12 @@ impl PyRobot {
     /// (6, 3) DH table, one row per member: a_i (m), b_i (m), α_i (rad).
     #[getter]
     fn dh<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v = self.robot.dh.iter().flat_map(|r| [r.a, r.b, r.alpha]).collect();
+        let v = self
+            .robot
+            .dh
+            .iter()
+            .flat_map(|r| [r.a, r.b, r.alpha])
+            .collect();
         Ok(new_array(py, &[NJ, 3], v)?.into_any())
     }
 
@@ -260,7 +282,9 @@ impl PyRobot {
     ///     (4, 4) or (N, 4, 4) homogeneous transform [[Q, p], [0, 1]]: rotation Q
     ///     of F_7 and position p of its origin O_7 (m), both in the base frame.
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.map_q(py, q, &[4, 4], "fk", |r, q| rows4(&r.fk(q).to_homogeneous()))
+        self.map_q(py, q, &[4, 4], "fk", |r, q| {
+            rows4(&r.fk(q).to_homogeneous())
+        })
     }
 
     /// Geometric Jacobian of O_7: the twist [ω; v] of F_7 (base frame) is J(θ) θ̇.
@@ -365,11 +389,18 @@ impl PyRobot {
         if let (Some(a), Some(b), Some(c)) = (fast6(q), fast6(qd), fast6(qdd)) {
             let tau = robot.rnea(&finite6("q", a)?, &finite6("qd", b)?, &finite6("qdd", c)?);
             if !tau.iter().all(|x| x.is_finite()) {
-                return Err(value_error("rnea", "the torques are not finite: the inputs are too large"));
+                return Err(value_error(
+                    "rnea",
+                    "the torques are not finite: the inputs are too large",
+                ));
             }
             return Ok(PyArray1::from_slice(py, tau.as_slice()).into_any());
         }
-        let (q, qd, qdd) = (States::new(q, "q")?, States::new(qd, "qd")?, States::new(qdd, "qdd")?);
+        let (q, qd, qdd) = (
+            States::new(q, "q")?,
+            States::new(qd, "qd")?,
+            States::new(qdd, "qdd")?,
+        );
         same_shape("q", &q, "qd", &qd)?;
         same_shape("q", &q, "qdd", &qdd)?;
         match q.batch {
@@ -380,7 +411,10 @@ impl PyRobot {
                     &finite6("qdd", qdd.single())?,
                 );
                 if !tau.iter().all(|x| x.is_finite()) {
-                    return Err(value_error("rnea", "the torques are not finite: the inputs are too large"));
+                    return Err(value_error(
+                        "rnea",
+                        "the torques are not finite: the inputs are too large",
+                    ));
                 }
                 Ok(PyArray1::from_slice(py, tau.as_slice()).into_any())
             }
@@ -397,9 +431,13 @@ impl PyRobot {
                         let (q, qd, qdd) = (&x[rows.clone()], &xd[rows.clone()], &xdd[rows]);
                         // Refuse the chunk's first non-finite row before computing.
                         for j in 0..tau.len() / NJ {
-                            row6(q, j, "q").and(row6(qd, j, "qd")).and(row6(qdd, j, "qdd")).map_err(
-                                |e| BadRow { row: first + j, ..e },
-                            )?;
+                            row6(q, j, "q")
+                                .and(row6(qd, j, "qd"))
+                                .and(row6(qdd, j, "qdd"))
+                                .map_err(|e| BadRow {
+                                    row: first + j,
+                                    ..e
+                                })?;
                         }
                         rnea_lanes::rnea_rows(robot, &consts, q, qd, qdd, tau);
                         match tau.iter().position(|t| !t.is_finite()) {
@@ -430,7 +468,11 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<PyDynamics> {
-        let (q, qd, qdd) = (States::new(q, "q")?, States::new(qd, "qd")?, States::new(qdd, "qdd")?);
+        let (q, qd, qdd) = (
+            States::new(q, "q")?,
+            States::new(qd, "qd")?,
+            States::new(qdd, "qdd")?,
+        );
         same_shape("q", &q, "qd", &qd)?;
         same_shape("q", &q, "qdd", &qdd)?;
         let robot = &self.robot;
@@ -439,7 +481,10 @@ impl PyRobot {
             let mut v = [0.0; DYN_WIDTH];
             v[..NJ].copy_from_slice(d.tau.as_slice());
             for (m, s) in d.members.iter().enumerate() {
-                for (j, x) in [s.omega, s.omega_dot, s.c, s.c_dot, s.c_ddot, s.f, s.sigma].iter().enumerate() {
+                for (j, x) in [s.omega, s.omega_dot, s.c, s.c_dot, s.c_ddot, s.f, s.sigma]
+                    .iter()
+                    .enumerate()
+                {
                     let at = NJ + (m * 7 + j) * 3;
                     v[at..at + 3].copy_from_slice(x.as_slice());
                 }
@@ -467,7 +512,11 @@ impl PyRobot {
                 let mut flat = vec![0.0; n * DYN_WIDTH];
                 py.detach(|| {
                     for_each_row(DYN_WIDTH, &mut flat, |k, row| {
-                        let v = kernel(&row6(x, k, "q")?, &row6(xd, k, "qd")?, &row6(xdd, k, "qdd")?);
+                        let v = kernel(
+                            &row6(x, k, "q")?,
+                            &row6(xd, k, "qd")?,
+                            &row6(xdd, k, "qdd")?,
+                        );
                         put(row, &v, k, "inverse_dynamics")
                     })
                 })

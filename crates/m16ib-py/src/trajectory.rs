@@ -169,7 +169,9 @@ impl PyTrajectory {
 ///     IkError: a path point cannot be reached.
 #[pyfunction]
 #[pyo3(signature = (mass = None, height = None, time = None, dt = None, *, start = None, direction = None, orientation = None, q0 = None, rates = None, **options))]
-#[pyo3(text_signature = "(mass=2.0, height=0.2, time=10.0, dt=0.04, *, start=(-0.2, 0.6, 0.38), direction=(0.0, 0.0, 1.0), orientation=None, q0=None, rates='exact', **options)")]
+#[pyo3(
+    text_signature = "(mass=2.0, height=0.2, time=10.0, dt=0.04, *, start=(-0.2, 0.6, 0.38), direction=(0.0, 0.0, 1.0), orientation=None, q0=None, rates='exact', **options)"
+)]
 #[allow(clippy::too_many_arguments)]
 pub fn lift(
     py: Python<'_>,
