@@ -430,7 +430,9 @@ impl PyRobot {
                         let rows = first * NJ..first * NJ + tau.len();
                         let (q, qd, qdd) = (&x[rows.clone()], &xd[rows.clone()], &xdd[rows]);
                         // Refuse the chunk's first non-finite row before computing.
-                        for j in 0..tau.len() / NJ {
+                        let finite = |x: &[f64]| x.iter().all(|v| v.is_finite());
+                        let all_finite = finite(q) && finite(qd) && finite(qdd);
+                        for j in (0..tau.len() / NJ).filter(|_| !all_finite) {
                             row6(q, j, "q")
                                 .and(row6(qd, j, "qd"))
                                 .and(row6(qdd, j, "qdd"))
