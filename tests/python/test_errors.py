@@ -194,3 +194,12 @@ def test_robot_bad_payload_inertia():
     with pytest.raises(ValueError) as e:
         m16ib.Robot.m16ib(payload=1.0, payload_com=[0, 0])
     assert_names(e, "payload_com")
+
+
+@pytest.mark.parametrize("method", ["rnea", "inverse_dynamics", "fk"])
+def test_too_large_a_batch_is_a_memory_error(robot, method):
+    """A zero-copy view of 10^11 states cannot be copied or answered: MemoryError, no crash."""
+    huge = np.broadcast_to(Z, (10**11, 6))
+    args = (huge,) if method == "fk" else (huge, huge, huge)
+    with pytest.raises(MemoryError):
+        getattr(robot, method)(*args)

@@ -6,8 +6,6 @@
 //! failure is a `ValueError` whose message starts with the argument's name.
 
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
-use std::borrow::Cow;
-
 use numpy::ndarray::{ArrayViewD, IxDyn};
 use numpy::{
     PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray,
@@ -151,6 +149,18 @@ impl<'py> States<'py> {
                 ))
             }
         };
+        // The kernels read rows in place: make other layouts C-contiguous (a
+        // numpy copy, so that a copy too large to allocate is a MemoryError).
+        let array = if array.is_c_contiguous() {
+            array
+        } else {
+            let np = PyModule::import(obj.py(), "numpy")?;
+            np.call_method1("ascontiguousarray", (array.as_any(),))?
+                .cast_into::<PyArrayDyn<f64>>()
+                .map_err(PyErr::from)?
+                .try_readonly()
+                .map_err(|e| value_error(name, e))?
+        };
         Ok(States { array, batch })
     }
 
@@ -159,13 +169,11 @@ impl<'py> States<'py> {
         self.array.shape()
     }
 
-    /// The values in row-major order, borrowed when the array is C-contiguous.
-    pub fn rows(&self) -> Cow<'_, [f64]> {
-        // `as_slice` also accepts Fortran order: ask for C order explicitly.
-        match self.array.as_slice() {
-            Ok(s) if self.array.is_c_contiguous() => Cow::Borrowed(s),
-            _ => Cow::Owned(self.array.as_array().iter().copied().collect()),
-        }
+    /// The values in row-major order.
+    pub fn rows(&self) -> PyResult<&[f64]> {
+        self.array
+            .as_slice()
+            .map_err(|e| PyRuntimeError::new_err(format!("m16ib internal error: {e}")))
     }
 
     /// The single state of a (6,) input, any strides.
@@ -194,13 +202,25 @@ pub fn same_shape(
     Ok(())
 }
 
+/// A new C-contiguous float64 array of zeros; a `MemoryError` when it cannot be allocated.
+pub fn zeros<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if shape.iter().product::<usize>() <= 4096 {
+        return Ok(PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false));
+    }
+    // rust-numpy's `zeros` cannot report a failed allocation: let numpy raise it.
+    let shape = pyo3::types::PyTuple::new(py, shape)?;
+    Ok(PyModule::import(py, "numpy")?
+        .call_method1("zeros", (shape,))?
+        .cast_into::<PyArrayDyn<f64>>()?)
+}
+
 /// A new float64 array of `shape` holding `data` (row-major).
 pub fn new_array<'py>(
     py: Python<'py>,
     shape: &[usize],
     data: Vec<f64>,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let a = PyArrayDyn::<f64>::zeros(py, IxDyn(shape), false);
+    let a = zeros(py, shape)?;
     // SAFETY: `a` is new, C-contiguous, and no other reference to its data exists.
     let out = unsafe { a.as_slice_mut() }
         .map_err(|e| PyRuntimeError::new_err(format!("internal error: {e}")))?;

@@ -6,14 +6,14 @@ use m16ib_core::fk::pose as make_pose;
 use m16ib_core::robot::{NJ, NM};
 use m16ib_core::{Payload, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
-use numpy::{PyArray, PyArray1, PyArrayMethods};
-use pyo3::exceptions::PyRuntimeError;
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::{PyMemoryError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays::{
     fast6, matrix3, matrix4, new_array, rows3, rows4, rows6, same_shape, value_error, vector3,
-    vector6, States,
+    vector6, zeros, States,
 };
 use crate::batch::{for_each_chunk, for_each_row, put, row6, BadRow};
 use crate::core_error;
@@ -118,12 +118,11 @@ impl PyRobot {
                 Ok(new_array(py, out_shape, v.to_vec())?.into_any())
             }
             Some(n) => {
-                let rows = q.rows();
-                let x: &[f64] = &rows;
+                let x = q.rows()?;
                 let shape: Vec<usize> = std::iter::once(n)
                     .chain(out_shape.iter().copied())
                     .collect();
-                let out = PyArray::<f64, _>::zeros(py, shape, false);
+                let out = zeros(py, &shape)?;
                 // SAFETY: `out` is new and no other reference to its data exists.
                 let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
                 py.detach(|| {
@@ -419,9 +418,8 @@ impl PyRobot {
                 Ok(PyArray1::from_slice(py, tau.as_slice()).into_any())
             }
             Some(n) => {
-                let (rq, rqd, rqdd) = (q.rows(), qd.rows(), qdd.rows());
-                let (x, xd, xdd): (&[f64], &[f64], &[f64]) = (&rq, &rqd, &rqdd);
-                let out = PyArray::<f64, _>::zeros(py, [n, NJ], false);
+                let (x, xd, xdd) = (q.rows()?, qd.rows()?, qdd.rows()?);
+                let out = zeros(py, &[n, NJ])?;
                 // SAFETY: `out` is new and no other reference to its data exists.
                 let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
                 let consts = rnea_lanes::Consts::new(robot);
@@ -509,9 +507,14 @@ impl PyRobot {
                 (None, v.to_vec())
             }
             Some(n) => {
-                let (rq, rqd, rqdd) = (q.rows(), qd.rows(), qdd.rows());
-                let (x, xd, xdd): (&[f64], &[f64], &[f64]) = (&rq, &rqd, &rqdd);
-                let mut flat = vec![0.0; n * DYN_WIDTH];
+                let (x, xd, xdd) = (q.rows()?, qd.rows()?, qdd.rows()?);
+                let mut flat = Vec::new();
+                n.checked_mul(DYN_WIDTH)
+                    .and_then(|len| flat.try_reserve_exact(len).ok())
+                    .ok_or_else(|| {
+                        PyMemoryError::new_err(format!("no memory for {n} states' dynamics"))
+                    })?;
+                flat.resize(n * DYN_WIDTH, 0.0);
                 py.detach(|| {
                     for_each_row(DYN_WIDTH, &mut flat, |k, row| {
                         let v = kernel(
