@@ -17,6 +17,9 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 PY="$VENV/bin/python"
 export PATH="$VENV/bin:$PATH"  # the build backend runs the venv's maturin
+# A target dir of its own: maturin builds pyo3 with PYO3_BUILD_EXTENSION_MODULE set, plain
+# cargo without, and sharing target/ would rebuild pyo3 at every switch.
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target/python}"
 "$PY" -m pip install --quiet --upgrade pip
 "$PY" -m pip install --quiet "maturin>=1.9,<2" numpy pytest
 # --no-build-isolation: build with the maturin just installed instead of fetching it again.
