@@ -194,6 +194,12 @@ def test_inputs_of_any_real_dtype_and_layout(robot, rng):
     np.testing.assert_array_equal(robot.rnea(q[0].tolist(), qd[0], qdd[0]), ref[0])
     ints = np.arange(6)
     np.testing.assert_array_equal(robot.fk(ints), robot.fk(ints.astype(float)))
+    unaligned = np.frombuffer(b"\0" + q.tobytes(), dtype=np.float64, offset=1).reshape(8, 6)
+    assert not unaligned.flags.aligned
+    np.testing.assert_array_equal(robot.rnea(unaligned, qd, qdd), ref)
+    np.testing.assert_array_equal(robot.rnea(unaligned[0], qd[0], qdd[0]), ref[0])
+    big_endian = q.astype(">f8")
+    np.testing.assert_array_equal(robot.rnea(big_endian, qd, qdd), ref)
     f32 = q[0].astype(np.float32)
     np.testing.assert_array_equal(robot.fk(f32), robot.fk(f32.astype(np.float64)))
 

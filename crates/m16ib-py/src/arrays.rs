@@ -42,7 +42,11 @@ pub fn f64_array<'py>(
     name: &str,
 ) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
-        return a.try_readonly().map_err(|e| value_error(name, e));
+        // Unaligned float64 data (np.frombuffer at an odd offset) takes the
+        // converting path below, whose `astype` copy is aligned.
+        if a.is_aligned() {
+            return a.try_readonly().map_err(|e| value_error(name, e));
+        }
     }
     let py = obj.py();
     let cannot = |e: PyErr| value_error(name, format!("cannot convert to a float64 array ({e})"));
@@ -241,7 +245,7 @@ pub fn new_array<'py>(
 #[inline]
 pub fn fast6(obj: &Bound<'_, PyAny>) -> Option<Vector6<f64>> {
     let a = obj.cast::<PyArray1<f64>>().ok()?;
-    if a.len() != 6 {
+    if a.len() != 6 || !a.is_aligned() {
         return None;
     }
     let v = unsafe { a.as_array() };
