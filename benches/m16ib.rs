@@ -1,1 +1,65 @@
-fn main() {}
+//! criterion benchmarks: `cargo bench --bench m16ib`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use m16ib_core::ik::IkOptions;
+use m16ib_core::lift::{lift, LiftSpec};
+use m16ib_core::Robot;
+use nalgebra::Vector6;
+use std::hint::black_box;
+
+fn benches(c: &mut Criterion) {
+    let robot = Robot::m16ib(2.0);
+    let spec = LiftSpec::default();
+    let traj = lift(&robot, &spec).unwrap();
+    let k = 125;
+    let (q, qd, qdd) = (traj.q[k], traj.qd[k], traj.qdd[k]);
+
+    c.bench_function("rnea", |b| b.iter(|| robot.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
+    let fast = m16ib_core::rnea_fast::DhDynamics::new(&robot);
+    c.bench_function("rnea_fast", |b| b.iter(|| fast.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
+    c.bench_function("rnea (report form, plain)", |b| {
+        b.iter(|| m16ib_core::rnea::rnea(&robot, black_box(&q), black_box(&qd), black_box(&qdd)))
+    });
+    c.bench_function("inverse_dynamics (every member's state)", |b| {
+        b.iter(|| robot.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd)))
+    });
+    // 100 000 states in one call, one core and both; criterion's throughput gives states per second.
+    let n = 100_000;
+    let states: Vec<f64> = (0..6 * n).map(|i| ((i * 7919) % 1000) as f64 * 1e-3 - 0.5).collect();
+    let mut tau = vec![0.0; 6 * n];
+    let mut group = c.benchmark_group("rnea_batch (100k states)");
+    group.throughput(criterion::Throughput::Elements(n as u64));
+    for threads in [1, 2] {
+        group.bench_function(format!("{threads} thread(s)"), |b| {
+            b.iter(|| m16ib_core::batch::rnea_batch(&robot, &states, &states, &states, &mut tau, threads).unwrap())
+        });
+    }
+    group.finish();
+
+    c.bench_function("fk", |b| b.iter(|| robot.fk(black_box(&q))));
+    c.bench_function("jacobian", |b| b.iter(|| robot.jacobian(black_box(&q))));
+
+    // The same robot as a general chain, read back from its URDF (no DH fast paths).
+    let xml = m16ib_core::urdf_export::to_urdf_string(&Robot::m16ib(0.0));
+    let chain = Robot::from_urdf_str(&xml, None, None, m16ib_core::Payload::point(2.0).unwrap()).unwrap();
+    c.bench_function("rnea (URDF chain)", |b| b.iter(|| chain.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
+    c.bench_function("fk (URDF chain)", |b| b.iter(|| chain.fk(black_box(&q))));
+    c.bench_function("from_urdf_str (the exported M-16iB)", |b| {
+        b.iter(|| Robot::from_urdf_str(black_box(&xml), None, None, m16ib_core::Payload::point(2.0).unwrap()).unwrap())
+    });
+
+    // One path point solved from the previous point's solution, as `lift` does.
+    let target = spec.path.sample(traj.t[k]).pose;
+    let warm: Vector6<f64> = traj.q[k - 1];
+    let opts = IkOptions::default();
+    c.bench_function("ik (one warm-started path point)", |b| {
+        b.iter(|| robot.ik(black_box(&target), black_box(&warm), &opts).unwrap())
+    });
+
+    c.bench_function("lift (251 points: IK, exact rates, RNEA)", |b| {
+        b.iter(|| lift(&robot, black_box(&spec)).unwrap())
+    });
+}
+
+criterion_group!(m16ib, benches);
+criterion_main!(m16ib);

@@ -121,7 +121,8 @@ def test_base_carries_the_total_weight_at_rest(robot, rng):
     for q in random_states(rng, robot, 5):
         d = robot.inverse_dynamics(q, z, z)
         np.testing.assert_allclose(d.f[0], [0, 0, 111 * 9.81], atol=1e-9)  # F_1 in F_1 = base
-        np.testing.assert_array_equal(d.tau, robot.rnea(q, z, z))
+        # rnea runs the core's fast recursion, inverse_dynamics the reference one.
+        np.testing.assert_allclose(d.tau, robot.rnea(q, z, z), rtol=1e-12, atol=1e-12)
         # The flange (member 7) accelerates at 9.81 m/s² straight up with gravity folded in.
         np.testing.assert_allclose(np.linalg.norm(d.c_ddot[6]), 9.81, rtol=1e-12)
 
@@ -167,7 +168,7 @@ def test_inverse_dynamics_batch(robot, rng):
     qd, qdd = rng.normal(size=(2, 9, 6))
     d = robot.inverse_dynamics(q, qd, qdd)
     assert d.tau.shape == (9, 6) and d.sigma.shape == (9, 7, 3)
-    np.testing.assert_array_equal(d.tau, robot.rnea(q, qd, qdd))
+    np.testing.assert_allclose(d.tau, robot.rnea(q, qd, qdd), rtol=1e-12, atol=1e-10)
     one = robot.inverse_dynamics(q[4], qd[4], qdd[4])
     for name in ("tau", "omega", "omega_dot", "c", "c_dot", "c_ddot", "f", "sigma"):
         np.testing.assert_array_equal(getattr(d, name)[4], getattr(one, name))

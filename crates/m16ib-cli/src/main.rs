@@ -1,1 +1,65 @@
-fn main() {}
+//! `m16ib`: plan a motion for the FANUC M-16iB and report what every joint
+//! motor must deliver to follow it.
+
+/// `println!` that ignores a closed stdout (`m16ib lift | head` must not panic).
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
+/// `print!` that ignores a closed stdout.
+macro_rules! say_raw {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($t)*);
+    }};
+}
+
+mod args;
+mod dynamics_cmd;
+mod lift_cmd;
+mod outdir;
+mod outputs;
+mod robot_arg;
+mod urdf_cmd;
+mod verdict;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let cli = args::Cli::parse();
+    let result = match cli.command {
+        args::Command::Lift(a) => lift_cmd::run(&a),
+        args::Command::Dynamics(a) => dynamics_cmd::run(&a),
+        args::Command::Urdf(a) => urdf_cmd::run(&a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {}", describe(&e));
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}
+
+/// The message for a core error, with parameter names spelled as flags.
+fn describe(e: &m16ib_core::Error) -> String {
+    match e {
+        m16ib_core::Error::InvalidParameter { name, value, reason } => format!("invalid --{name} {value}: {reason}"),
+        other => other.to_string(),
+    }
+}
+
+/// 2 for bad arguments (as clap's usage errors) and unusable robot files, 1 for everything else
+/// (3, a limit exceeded under `--strict`, is a successful run's code: [`verdict`]).
+fn exit_code(e: &m16ib_core::Error) -> u8 {
+    use m16ib_core::Error;
+    match e {
+        Error::InvalidParameter { .. } | Error::Urdf { .. } | Error::MissingInertia { .. } => 2,
+        _ => 1,
+    }
+}

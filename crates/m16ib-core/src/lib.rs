@@ -9,17 +9,27 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`robot`] | the immutable model: DH rows, ranges, speeds, inertial data, payload |
+//! | [`robot`] | the immutable model: chain, ranges, speeds, inertial data, payload, names |
+//! | [`kinematics`] | the chain F_{i+1} = F_i Rz(θ_i) M_i: DH rows or general placements |
 //! | [`dh`] | the DH transform T_i of one member |
 //! | [`fk`] | the frames F_1 … F_7 |
 //! | [`jacobian`] | the geometric Jacobian and J̇θ̇ |
 //! | [`ik`] | the projected resolved-motion-rate reach loop |
 //! | [`path`] | the report's straight-line path and its s(t) profile |
 //! | [`rates`] | exact and finite-difference joint rates |
+//! | [`differentiate`] | second-order θ̇, θ̈ from samples, ends included |
 //! | [`rnea`] | the outward (eqs. 2–10) and inward (eqs. 11–17) recursions |
+//! | [`rnea_fast`] | the same recursion specialised for speed (behind `Robot::rnea`) |
+//! | [`trig`] | sin and cos together, fast |
 //! | [`lift`] | the whole job: path → IK → rates → torques |
+//! | [`dynamics`] | any trajectory: file → rates from samples → torques |
+//! | [`limits`] | joint, speed, acceleration and torque limits; the verdict |
+//! | [`batch`] | RNEA over many states, on every core |
 //! | [`trajectory`], [`summary`] | the result and its at-a-glance figures |
-//! | [`trj`], [`csv`], [`output`] | the report's `.trj` file, the CSV, all-or-nothing writes |
+//! | [`trj`], [`csv`] | the report's `.trj` file and the CSV: writers and strict readers |
+//! | [`input`], [`output`] | bounded reads, all-or-nothing writes |
+//! | [`urdf`] | a robot from a URDF (any 6-joint serial arm) |
+//! | [`urdf_export`] | the URDF of a robot, for other tools |
 //! | [`error`] | the one error type |
 //!
 //! Conventions: SI units and radians; frames as in the report (F_i carries
@@ -27,25 +37,36 @@
 //! ω then v in the base frame; torques are those the motors apply, positive
 //! about each joint's z axis; gravity is 9.81 m/s² along −z of the base.
 
+pub mod batch;
 pub mod csv;
 pub mod dh;
+pub mod differentiate;
+pub mod dynamics;
 pub mod error;
 pub mod fk;
 pub mod ik;
+pub mod input;
 pub mod jacobian;
+pub mod kinematics;
 pub mod lift;
+pub mod limits;
 pub mod output;
 pub mod path;
 pub mod rates;
 pub mod rnea;
+pub mod rnea_fast;
 pub mod robot;
 pub mod summary;
 pub mod trajectory;
+pub mod trig;
 pub mod trj;
+pub mod urdf;
+pub mod urdf_export;
 
 pub use error::{Error, Result};
 pub use fk::Pose;
-pub use robot::{Payload, Robot};
+pub use kinematics::Kinematics;
+pub use robot::{Inertial, JointLimits, Names, Payload, Robot};
 pub use trajectory::Trajectory;
 
 use nalgebra::{Matrix6, Vector6};
@@ -63,16 +84,12 @@ impl Robot {
     }
 
     /// Projected resolved-motion-rate IK: [`ik::ik`].
-    pub fn ik(
-        &self,
-        target: &Pose,
-        q0: &Vector6<f64>,
-        opts: &ik::IkOptions,
-    ) -> Result<ik::IkSolution> {
+    pub fn ik(&self, target: &Pose, q0: &Vector6<f64>, opts: &ik::IkOptions) -> Result<ik::IkSolution> {
         ik::ik(self, target, q0, opts)
     }
 
-    /// Motor torques τ (N·m) for θ, θ̇, θ̈: [`rnea::rnea`]. No heap allocation.
+    /// Motor torques τ (N·m) for θ, θ̇, θ̈: the recursion of [`rnea::rnea`] in
+    /// its fast form ([`rnea_fast`]), equal to it within 1e-12 relative. No heap allocation.
     ///
     /// ```
     /// use m16ib_core::Robot;
@@ -82,17 +99,18 @@ impl Robot {
     /// let tau = robot.rnea(&z, &z, &z);
     /// assert!(tau[0].abs() < 1e-9); // gravity has no moment about the vertical axis 1
     /// ```
+    #[inline]
     pub fn rnea(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
-        rnea::rnea(self, q, qd, qdd)
+        self.fast.rnea(q, qd, qdd)
+    }
+
+    /// True when [`Robot::rnea`] runs the code specialised for the M-16iB's links 1–5.
+    pub fn rnea_is_specialised(&self) -> bool {
+        self.fast.is_specialised()
     }
 
     /// τ and every member's state: [`rnea::inverse_dynamics`].
-    pub fn inverse_dynamics(
-        &self,
-        q: &Vector6<f64>,
-        qd: &Vector6<f64>,
-        qdd: &Vector6<f64>,
-    ) -> rnea::Dynamics {
+    pub fn inverse_dynamics(&self, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> rnea::Dynamics {
         rnea::inverse_dynamics(self, q, qd, qdd)
     }
 }

@@ -1,6 +1,7 @@
 //! The report's whole job (Annex `Tp3.m`): sample the path, solve each
-//! point's IK warm-started from the previous one, get the joint rates, run
-//! the Newton–Euler recursions.
+//! point's IK warm-started from the previous one (with exact rates, from its
+//! second-order Taylor prediction), get the joint rates, run the Newton–Euler
+//! recursions.
 
 use nalgebra::Vector6;
 
@@ -13,14 +14,7 @@ use crate::robot::{Robot, NJ};
 use crate::trajectory::Trajectory;
 
 /// The Annex's start guess t0 (`Tp3.m`), which leads to the report's joint branch (NOTES.md item 7).
-pub const REPORT_Q0: [f64; NJ] = [
-    1.951302704,
-    -0.901889446,
-    -2.209582814,
-    -2.760929807,
-    1.598761828,
-    -3.130403303,
-];
+pub const REPORT_Q0: [f64; NJ] = [1.951302704, -0.901889446, -2.209582814, -2.760929807, 1.598761828, -3.130403303];
 
 /// Largest mismatch (rad) between a joint's step and the trapezoid integral of its
 /// rates before consecutive IK solutions count as a branch jump.
@@ -54,7 +48,9 @@ impl Default for LiftSpec {
     }
 }
 
-/// Plans the lift and computes its torques.
+/// Plans the lift and computes its torques. Fails first, with
+/// [`Error::MissingInertia`], for a robot without inertial data
+/// ([`Robot::check_dynamics`]).
 ///
 /// ```
 /// use m16ib_core::{lift::{lift, LiftSpec}, Robot};
@@ -62,54 +58,51 @@ impl Default for LiftSpec {
 /// assert_eq!(traj.len(), 251);
 /// ```
 pub fn lift(robot: &Robot, spec: &LiftSpec) -> Result<Trajectory> {
+    robot.check_dynamics()?;
     let path = &spec.path;
     path.validate()?;
     spec.ik.validate()?;
     let n = path.len();
-    let at = |k: usize, e: Error| Error::PathPoint {
-        index: k,
-        count: n,
-        t: path.time(k),
-        source: Box::new(e),
-    };
+    let at = |k: usize, e: Error| Error::PathPoint { index: k, count: n, t: path.time(k), source: Box::new(e) };
 
-    let mut traj = Trajectory {
-        dt: path.dt,
-        ..Default::default()
-    };
+    let mut traj = Trajectory { dt: path.dt, ..Default::default() };
     traj.t.reserve(n);
     traj.q.reserve(n);
-    let mut q = spec.q0;
-    let mut samples = Vec::with_capacity(n);
+    let exact = spec.rates == RateMethod::Exact;
+    if exact {
+        traj.qd.reserve(n);
+        traj.qdd.reserve(n);
+    }
+    let mut guess = spec.q0;
     for k in 0..n {
         let s = path.sample(path.time(k));
-        let sol = ik(robot, &s.pose, &q, &spec.ik).map_err(|e| at(k, e))?;
-        q = sol.q;
+        let sol = ik(robot, &s.pose, &guess, &spec.ik).map_err(|e| at(k, e))?;
+        let q = sol.q;
+        guess = q;
+        if exact {
+            let (qd, qdd) = exact_rates(robot, &q, &s.xd, &s.xdd).map_err(|e| at(k, e))?;
+            // Warm start of the next point from its Taylor prediction (error ≈ θ⃛ dt³/6).
+            guess += (qd + qdd * (0.5 * path.dt)) * path.dt;
+            traj.qd.push(qd);
+            traj.qdd.push(qdd);
+        }
         traj.t.push(s.t);
         traj.q.push(q);
         traj.ik_iterations.push(sol.iterations);
-        samples.push(s);
     }
-
-    match spec.rates {
-        RateMethod::Exact => {
-            for (k, s) in samples.iter().enumerate() {
-                let (qd, qdd) =
-                    exact_rates(robot, &traj.q[k], &s.xd, &s.xdd).map_err(|e| at(k, e))?;
-                traj.qd.push(qd);
-                traj.qdd.push(qdd);
-            }
-            check_continuity(&traj).map_err(|(k, e)| at(k, e))?;
-        }
-        method => (traj.qd, traj.qdd) = finite_difference_rates(&traj.q, path.dt, method),
+    if exact {
+        check_continuity(&traj).map_err(|(k, e)| at(k, e))?;
+    } else {
+        (traj.qd, traj.qdd) = finite_difference_rates(&traj.q, path.dt, spec.rates);
     }
 
     traj.tau.reserve(n);
     for k in 0..n {
-        let d = inverse_dynamics(robot, &traj.q[k], &traj.qd[k], &traj.qdd[k]);
-        traj.tau.push(d.tau);
+        let (q, qd, qdd) = (&traj.q[k], &traj.qd[k], &traj.qdd[k]);
+        // τ always from the fast recursion, so that it does not depend on `keep_members`.
+        traj.tau.push(robot.rnea(q, qd, qdd));
         if spec.keep_members {
-            traj.members.push(d.members);
+            traj.members.push(inverse_dynamics(robot, q, qd, qdd).members);
         }
     }
     Ok(traj)
@@ -124,14 +117,7 @@ fn check_continuity(traj: &Trajectory) -> std::result::Result<(), (usize, Error)
         for i in 0..NJ {
             let mismatch = (step[i] - integral[i]).abs();
             if mismatch > BRANCH_JUMP_TOLERANCE {
-                return Err((
-                    k,
-                    Error::BranchJump {
-                        joint: i + 1,
-                        jump: step[i],
-                        mismatch,
-                    },
-                ));
+                return Err((k, Error::BranchJump { joint: i + 1, jump: step[i], mismatch }));
             }
         }
     }

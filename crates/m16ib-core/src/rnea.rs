@@ -12,6 +12,11 @@
 //! Gravity enters as the base acceleration c̈_0 = −g = [0, 0, +9.81] m/s²
 //! (the Annex's `cdotdot_zero = [0 0 -9.81]` flips it: NOTES.md item 2), and
 //! eq. (10) is applied as printed (not the Annex's version: NOTES.md item 3).
+//!
+//! Any chain of [`crate::kinematics::Kinematics`] works: Q_i and a_i come
+//! from T_i = Rz(θ_i) M_i, and where F_1 is not the base frame (a URDF
+//! chain) c̈_0 = −g and δ_0 (from the base origin to O_1) are expressed in
+//! F_1; F_1 and σ_1 are then in F_1 too.
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
@@ -49,36 +54,30 @@ pub struct Dynamics {
 #[inline]
 fn member_transform(robot: &Robot, q: &Vector6<f64>, i: usize) -> (Matrix3<f64>, Vector3<f64>) {
     if i <= NJ {
-        robot.dh[i - 1].transform(q[i - 1])
+        robot.kin.transform(i - 1, q[i - 1])
     } else {
         (Matrix3::identity(), Vector3::zeros())
     }
 }
 
 /// Inverse dynamics with every member's state: eqs. (2)–(17).
-pub fn inverse_dynamics(
-    robot: &Robot,
-    q: &Vector6<f64>,
-    qd: &Vector6<f64>,
-    qdd: &Vector6<f64>,
-) -> Dynamics {
+pub fn inverse_dynamics(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Dynamics {
     let e = Vector3::z(); // eq. (2)
     let mut out = Dynamics::default();
     let mut qa = [(Matrix3::identity(), Vector3::zeros()); NM];
 
     // Outward recursion, i = 1 … 7. "prev" holds member i−1 (member 0 is the base).
     let (mut w, mut wd) = (Vector3::zeros(), Vector3::zeros()); // ω_0, ω̇_0
+                                                                // The base frame seen from F_1 (the identity for a DH chain): B = (R_B, p_B).
+    let base = robot.kin.base();
+    let r_bt = base.rotation.matrix().transpose();
     let (mut c, mut cd) = (Vector3::zeros(), Vector3::zeros()); // c_0, ċ_0
-    let mut cdd = -robot.gravity; // c̈_0 = −g
-    let mut delta = Vector3::zeros(); // δ_0
+    let mut cdd = r_bt * -robot.gravity; // c̈_0 = −g, in F_1
+    let mut delta = r_bt * base.translation.vector; // δ_0: from the base origin to O_1, in F_1
     for i in 1..=NM {
         let (qi, ai) = member_transform(robot, q, i);
         qa[i - 1] = (qi, ai);
-        let (thd, thdd) = if i <= NJ {
-            (qd[i - 1], qdd[i - 1])
-        } else {
-            (0.0, 0.0)
-        };
+        let (thd, thdd) = if i <= NJ { (qd[i - 1], qdd[i - 1]) } else { (0.0, 0.0) };
         let rho = robot.members[i - 1].rho;
         let qt = qi.transpose();
 
@@ -89,17 +88,10 @@ pub fn inverse_dynamics(
         let u = w.cross(&delta); // eq. (7): u_{i−1}
         let v_i = w_i.cross(&rho); // eq. (8)
         let cd_i = qt * (cd + u) + v_i; // eq. (9)
-        let cdd_i =
-            qt * (cdd + wd.cross(&delta) + w.cross(&u)) + wd_i.cross(&rho) + w_i.cross(&v_i); // eq. (10)
+        let cdd_i = qt * (cdd + wd.cross(&delta) + w.cross(&u)) + wd_i.cross(&rho) + w_i.cross(&v_i); // eq. (10)
 
-        out.members[i - 1] = MemberState {
-            omega: w_i,
-            omega_dot: wd_i,
-            c: c_i,
-            c_dot: cd_i,
-            c_ddot: cdd_i,
-            ..Default::default()
-        };
+        out.members[i - 1] =
+            MemberState { omega: w_i, omega_dot: wd_i, c: c_i, c_dot: cd_i, c_ddot: cdd_i, ..Default::default() };
         (w, wd, c, cd, cdd, delta) = (w_i, wd_i, c_i, cd_i, cdd_i, delta_i);
     }
 
@@ -111,11 +103,8 @@ pub fn inverse_dynamics(
         let s = &mut out.members[i - 1];
         let f_i = qi * (body.mass * s.c_ddot + f_next); // eqs. (12)–(13)
         let h_dot = body.inertia * s.omega_dot + s.omega.cross(&(body.inertia * s.omega)); // eq. (17)
-        let sigma_i = qi
-            * (h_dot
-                + (body.mass * body.rho).cross(&s.c_ddot)
-                + (qi.transpose() * ai).cross(&f_next)
-                + sigma_next); // eq. (16)
+        let sigma_i =
+            qi * (h_dot + (body.mass * body.rho).cross(&s.c_ddot) + (qi.transpose() * ai).cross(&f_next) + sigma_next); // eq. (16)
         s.f = f_i;
         s.sigma = sigma_i;
         if i <= NJ {
@@ -127,11 +116,6 @@ pub fn inverse_dynamics(
 }
 
 /// Joint torques τ only.
-pub fn rnea(
-    robot: &Robot,
-    q: &Vector6<f64>,
-    qd: &Vector6<f64>,
-    qdd: &Vector6<f64>,
-) -> Vector6<f64> {
+pub fn rnea(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
     inverse_dynamics(robot, q, qd, qdd).tau
 }

@@ -23,24 +23,14 @@ pub fn value_error(name: &str, msg: impl std::fmt::Display) -> PyErr {
 pub fn shape_str(shape: &[usize]) -> String {
     match shape {
         [n] => format!("({n},)"),
-        _ => format!(
-            "({})",
-            shape
-                .iter()
-                .map(|d| d.to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
+        _ => format!("({})", shape.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")),
     }
 }
 
 /// `obj` as a read-only float64 array: borrowed when it already is one, else
 /// converted by `numpy.asarray` (dtype kinds f, i, u only: no bool, complex,
 /// string or object arrays).
-pub fn f64_array<'py>(
-    obj: &Bound<'py, PyAny>,
-    name: &str,
-) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+pub fn f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         // Unaligned float64 data (np.frombuffer at an odd offset) takes the
         // converting path below, whose `astype` copy is aligned.
@@ -50,18 +40,11 @@ pub fn f64_array<'py>(
     }
     let py = obj.py();
     let cannot = |e: PyErr| value_error(name, format!("cannot convert to a float64 array ({e})"));
-    let a = PyModule::import(py, "numpy")?
-        .call_method1("asarray", (obj,))
-        .map_err(cannot)?;
-    let a = a
-        .cast_into::<PyUntypedArray>()
-        .map_err(|e| cannot(e.into()))?;
+    let a = PyModule::import(py, "numpy")?.call_method1("asarray", (obj,)).map_err(cannot)?;
+    let a = a.cast_into::<PyUntypedArray>().map_err(|e| cannot(e.into()))?;
     let dtype = a.dtype();
     if !matches!(dtype.kind(), b'f' | b'i' | b'u') {
-        return Err(value_error(
-            name,
-            format!("cannot convert an array of dtype {dtype} to float64"),
-        ));
+        return Err(value_error(name, format!("cannot convert an array of dtype {dtype} to float64")));
     }
     let a = a
         .call_method1("astype", ("float64",))
@@ -83,10 +66,7 @@ pub fn check_finite(name: &str, view: &ArrayViewD<'_, f64>) -> PyResult<()> {
         return Ok(());
     }
     let msg = if view.len() <= 16 {
-        format!(
-            "every value must be finite (no NaN or infinity), got {}",
-            list_str(view.iter())
-        )
+        format!("every value must be finite (no NaN or infinity), got {}", list_str(view.iter()))
     } else {
         let k = view.iter().position(|x| !x.is_finite()).unwrap_or(0);
         format!("every value must be finite (no NaN or infinity); flat element {k} is not")
@@ -99,14 +79,7 @@ pub fn fixed(obj: &Bound<'_, PyAny>, name: &str, shape: &[usize]) -> PyResult<Ve
     let a = f64_array(obj, name)?;
     let view = a.as_array();
     if view.shape() != shape {
-        return Err(value_error(
-            name,
-            format!(
-                "expected shape {}, got {}",
-                shape_str(shape),
-                shape_str(view.shape())
-            ),
-        ));
+        return Err(value_error(name, format!("expected shape {}, got {}", shape_str(shape), shape_str(view.shape()))));
     }
     check_finite(name, &view)?;
     Ok(view.iter().copied().collect())
@@ -146,12 +119,7 @@ impl<'py> States<'py> {
         let batch = match array.shape() {
             [6] => None,
             [n, 6] => Some(*n),
-            s => {
-                return Err(value_error(
-                    name,
-                    format!("expected shape (6,) or (N, 6), got {}", shape_str(s)),
-                ))
-            }
+            s => return Err(value_error(name, format!("expected shape (6,) or (N, 6), got {}", shape_str(s)))),
         };
         // The kernels read rows in place: make other layouts C-contiguous (a
         // numpy copy, so that a copy too large to allocate is a MemoryError).
@@ -175,9 +143,7 @@ impl<'py> States<'py> {
 
     /// The values in row-major order.
     pub fn rows(&self) -> PyResult<&[f64]> {
-        self.array
-            .as_slice()
-            .map_err(|e| PyRuntimeError::new_err(format!("m16ib internal error: {e}")))
+        self.array.as_slice().map_err(|e| PyRuntimeError::new_err(format!("m16ib internal error: {e}")))
     }
 
     /// The single state of a (6,) input, any strides.
@@ -187,20 +153,11 @@ impl<'py> States<'py> {
 }
 
 /// Requires `other` to have the shape of `first` (named `first_name`).
-pub fn same_shape(
-    first_name: &str,
-    first: &States<'_>,
-    name: &str,
-    other: &States<'_>,
-) -> PyResult<()> {
+pub fn same_shape(first_name: &str, first: &States<'_>, name: &str, other: &States<'_>) -> PyResult<()> {
     if first.shape() != other.shape() {
         return Err(value_error(
             name,
-            format!(
-                "shape {} does not match {first_name}'s {}",
-                shape_str(other.shape()),
-                shape_str(first.shape())
-            ),
+            format!("shape {} does not match {first_name}'s {}", shape_str(other.shape()), shape_str(first.shape())),
         ));
     }
     Ok(())
@@ -213,21 +170,14 @@ pub fn zeros<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyArr
     }
     // rust-numpy's `zeros` cannot report a failed allocation: let numpy raise it.
     let shape = pyo3::types::PyTuple::new(py, shape)?;
-    Ok(PyModule::import(py, "numpy")?
-        .call_method1("zeros", (shape,))?
-        .cast_into::<PyArrayDyn<f64>>()?)
+    Ok(PyModule::import(py, "numpy")?.call_method1("zeros", (shape,))?.cast_into::<PyArrayDyn<f64>>()?)
 }
 
 /// A new float64 array of `shape` holding `data` (row-major).
-pub fn new_array<'py>(
-    py: Python<'py>,
-    shape: &[usize],
-    data: Vec<f64>,
-) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+pub fn new_array<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let a = zeros(py, shape)?;
     // SAFETY: `a` is new, C-contiguous, and no other reference to its data exists.
-    let out = unsafe { a.as_slice_mut() }
-        .map_err(|e| PyRuntimeError::new_err(format!("internal error: {e}")))?;
+    let out = unsafe { a.as_slice_mut() }.map_err(|e| PyRuntimeError::new_err(format!("internal error: {e}")))?;
     if out.len() != data.len() {
         return Err(PyRuntimeError::new_err("internal error: array size"));
     }

@@ -22,20 +22,12 @@ pub struct BadRow {
 impl BadRow {
     /// Row `row` of input `what` holds a NaN or an infinity.
     pub fn input(row: usize, what: &'static str) -> Self {
-        BadRow {
-            row,
-            what,
-            overflow: false,
-        }
+        BadRow { row, what, overflow: false }
     }
 
     /// Row `row` of output `what` overflowed.
     pub fn overflow(row: usize, what: &'static str) -> Self {
-        BadRow {
-            row,
-            what,
-            overflow: true,
-        }
+        BadRow { row, what, overflow: true }
     }
 }
 
@@ -46,9 +38,7 @@ where
     F: Fn(usize, &mut [f64]) -> Result<(), BadRow> + Sync,
 {
     for_each_chunk(width, out, |first, rows| {
-        rows.chunks_exact_mut(width)
-            .enumerate()
-            .try_for_each(|(j, row)| kernel(first + j, row))
+        rows.chunks_exact_mut(width).enumerate().try_for_each(|(j, row)| kernel(first + j, row))
     })
 }
 
@@ -62,14 +52,9 @@ where
     let n = out.len() / width;
     let chunk = |c: usize, rows: &mut [f64]| kernel(c * CHUNK, rows).err();
     let first = if n >= PARALLEL_MIN {
-        out.par_chunks_mut(width * CHUNK)
-            .enumerate()
-            .filter_map(|(c, rows)| chunk(c, rows))
-            .min_by_key(|e| e.row)
+        out.par_chunks_mut(width * CHUNK).enumerate().filter_map(|(c, rows)| chunk(c, rows)).min_by_key(|e| e.row)
     } else {
-        out.chunks_mut(width * CHUNK)
-            .enumerate()
-            .find_map(|(c, rows)| chunk(c, rows))
+        out.chunks_mut(width * CHUNK).enumerate().find_map(|(c, rows)| chunk(c, rows))
     };
     first.map_or(Ok(()), Err)
 }
@@ -93,5 +78,34 @@ pub fn put(out: &mut [f64], values: &[f64], k: usize, name: &'static str) -> Res
         Ok(())
     } else {
         Err(BadRow::overflow(k, name))
+    }
+}
+
+/// The first row holding a NaN or an infinity in any of `inputs` (row-major
+/// (N, 6) slices of equal length), named after the first input at fault; in
+/// parallel for large N.
+pub fn first_bad_row(inputs: &[(&'static str, &[f64])]) -> Result<(), BadRow> {
+    let finite = |x: &[f64], k: usize| x[6 * k..6 * k + 6].iter().all(|v| v.is_finite());
+    let n = inputs.first().map_or(0, |(_, x)| x.len() / 6);
+    let bad = |k: usize| inputs.iter().any(|(_, x)| !finite(x, k));
+    let row = if n >= PARALLEL_MIN {
+        (0..n).into_par_iter().with_min_len(CHUNK).find_first(|&k| bad(k))
+    } else {
+        (0..n).find(|&k| bad(k))
+    };
+    match row.and_then(|k| inputs.iter().find(|(_, x)| !finite(x, k)).map(|(name, _)| (k, *name))) {
+        Some((k, name)) => Err(BadRow::input(k, name)),
+        None => Ok(()),
+    }
+}
+
+/// The first row of a row-major (N, 6) slice that is not finite.
+pub fn first_non_finite_row(x: &[f64]) -> Option<usize> {
+    let n = x.len() / 6;
+    let bad = |k: usize| !x[6 * k..6 * k + 6].iter().all(|v| v.is_finite());
+    if n >= PARALLEL_MIN {
+        (0..n).into_par_iter().with_min_len(CHUNK).find_first(|&k| bad(k))
+    } else {
+        (0..n).find(|&k| bad(k))
     }
 }

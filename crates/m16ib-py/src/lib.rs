@@ -15,7 +15,6 @@ use pyo3::prelude::*;
 mod arrays;
 mod batch;
 mod options;
-mod rnea_lanes;
 mod robot;
 mod trajectory;
 
@@ -31,10 +30,8 @@ create_exception!(
 pub(crate) fn core_error(e: Error) -> PyErr {
     let msg = e.to_string();
     match (&e, e.root()) {
-        (Error::Io { path, source }, _) => match source.raw_os_error() {
-            Some(errno) => {
-                PyOSError::new_err((errno, source.to_string(), path.display().to_string()))
-            }
+        (Error::Io { path, source, .. }, _) => match source.raw_os_error() {
+            Some(errno) => PyOSError::new_err((errno, source.to_string(), path.display().to_string())),
             None => PyOSError::new_err(msg),
         },
         (_, Error::IkNotConverged { .. } | Error::JointOutOfRange { .. }) => IkError::new_err(msg),

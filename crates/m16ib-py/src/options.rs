@@ -24,21 +24,11 @@ pub const IK_OPTIONS: [&str; 7] = [
 /// A real number (Python float or int, numpy scalar, anything with `__float__`).
 pub fn real(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
     if obj.is_instance_of::<PyString>() {
-        return Err(value_error(
-            name,
-            format!("expected a real number, got the string {obj:?}"),
-        ));
+        return Err(value_error(name, format!("expected a real number, got the string {obj:?}")));
     }
     obj.extract::<f64>().map_err(|_| {
-        let ty = obj
-            .get_type()
-            .name()
-            .map(|n| n.to_string())
-            .unwrap_or_else(|_| "?".into());
-        value_error(
-            name,
-            format!("expected a real number, got an object of type {ty}"),
-        )
+        let ty = obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
+        value_error(name, format!("expected a real number, got an object of type {ty}"))
     })
 }
 
@@ -105,11 +95,7 @@ pub fn rate_method(obj: &Bound<'_, PyAny>) -> PyResult<RateMethod> {
 /// [`IkOptions`] from the IK keyword arguments in `kwargs` (defaults for the
 /// others), validated. `function` names the caller in the `TypeError` for an
 /// unknown keyword; `allowed` lists the caller's other keywords, which are skipped.
-pub fn ik_options(
-    kwargs: Option<&Bound<'_, PyDict>>,
-    function: &str,
-    allowed: &[&str],
-) -> PyResult<IkOptions> {
+pub fn ik_options(kwargs: Option<&Bound<'_, PyDict>>, function: &str, allowed: &[&str]) -> PyResult<IkOptions> {
     let mut o = IkOptions::default();
     let Some(kwargs) = kwargs else {
         return Ok(o);

@@ -12,13 +12,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::arrays::{
-    fast6, matrix3, matrix4, new_array, rows3, rows4, rows6, same_shape, value_error, vector3,
-    vector6, zeros, States,
+    fast6, matrix3, matrix4, new_array, rows3, rows4, rows6, same_shape, value_error, vector3, vector6, zeros, States,
 };
-use crate::batch::{for_each_chunk, for_each_row, put, row6, BadRow};
+use crate::batch::{first_bad_row, first_non_finite_row, for_each_row, put, row6, BadRow};
 use crate::core_error;
 use crate::options::{ik_options, real};
-use crate::rnea_lanes;
 
 /// The FANUC M-16iB with a payload at the flange: kinematics, IK and inverse dynamics.
 ///
@@ -39,30 +37,18 @@ fn bad_row_error(e: BadRow, inputs: &[(&str, &[f64])]) -> PyErr {
     if e.overflow {
         return value_error(
             e.what,
-            format!(
-                "the result for row {} is not finite: the inputs of that row are too large",
-                e.row
-            ),
+            format!("the result for row {} is not finite: the inputs of that row are too large", e.row),
         );
     }
     let values = inputs
         .iter()
         .find(|(n, _)| *n == e.what)
         .map(|(_, x)| {
-            let r: Vec<String> = x[6 * e.row..6 * e.row + 6]
-                .iter()
-                .map(|v| v.to_string())
-                .collect();
+            let r: Vec<String> = x[6 * e.row..6 * e.row + 6].iter().map(|v| v.to_string()).collect();
             format!(": [{}]", r.join(", "))
         })
         .unwrap_or_default();
-    value_error(
-        e.what,
-        format!(
-            "every value must be finite (no NaN or infinity); row {} is not{values}",
-            e.row
-        ),
-    )
+    value_error(e.what, format!("every value must be finite (no NaN or infinity); row {} is not{values}", e.row))
 }
 
 /// A finite single state, or a `ValueError` naming it.
@@ -71,13 +57,7 @@ fn finite6(name: &str, v: Vector6<f64>) -> PyResult<Vector6<f64>> {
         return Ok(v);
     }
     let r: Vec<String> = v.iter().map(|x| x.to_string()).collect();
-    Err(value_error(
-        name,
-        format!(
-            "every value must be finite (no NaN or infinity), got [{}]",
-            r.join(", ")
-        ),
-    ))
+    Err(value_error(name, format!("every value must be finite (no NaN or infinity), got [{}]", r.join(", "))))
 }
 
 /// Values per state of [`PyRobot::inverse_dynamics`]: τ, then per member ω, ω̇, c, ċ, c̈, F, σ.
@@ -98,10 +78,7 @@ impl PyRobot {
         if let Some(v) = fast6(q) {
             let v = kernel(robot, &finite6("q", v)?);
             if !v.iter().all(|x| x.is_finite()) {
-                return Err(value_error(
-                    out_name,
-                    "the result is not finite: q is too large",
-                ));
+                return Err(value_error(out_name, "the result is not finite: q is too large"));
             }
             return Ok(new_array(py, out_shape, v.to_vec())?.into_any());
         }
@@ -110,27 +87,18 @@ impl PyRobot {
             None => {
                 let v = kernel(robot, &finite6("q", q.single())?);
                 if !v.iter().all(|x| x.is_finite()) {
-                    return Err(value_error(
-                        out_name,
-                        "the result is not finite: q is too large",
-                    ));
+                    return Err(value_error(out_name, "the result is not finite: q is too large"));
                 }
                 Ok(new_array(py, out_shape, v.to_vec())?.into_any())
             }
             Some(n) => {
                 let x = q.rows()?;
-                let shape: Vec<usize> = std::iter::once(n)
-                    .chain(out_shape.iter().copied())
-                    .collect();
+                let shape: Vec<usize> = std::iter::once(n).chain(out_shape.iter().copied()).collect();
                 let out = zeros(py, &shape)?;
                 // SAFETY: `out` is new and no other reference to its data exists.
                 let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
-                py.detach(|| {
-                    for_each_row(W, o, |k, row| {
-                        put(row, &kernel(robot, &row6(x, k, "q")?), k, out_name)
-                    })
-                })
-                .map_err(|e| bad_row_error(e, &[("q", x)]))?;
+                py.detach(|| for_each_row(W, o, |k, row| put(row, &kernel(robot, &row6(x, k, "q")?), k, out_name)))
+                    .map_err(|e| bad_row_error(e, &[("q", x)]))?;
                 Ok(out.into_any())
             }
         }
@@ -162,10 +130,7 @@ impl PyRobot {
             None => 2.0,
         };
         if !(mass.is_finite() && mass >= 0.0) {
-            return Err(value_error(
-                "payload",
-                format!("must be a finite mass ≥ 0 kg, got {mass}"),
-            ));
+            return Err(value_error("payload", format!("must be a finite mass ≥ 0 kg, got {mass}")));
         }
         let com = match payload_com {
             Some(c) => vector3(c, "payload_com")?,
@@ -176,10 +141,7 @@ impl PyRobot {
             None => Matrix3::zeros(),
         };
         let payload = Payload::new(mass, com, inertia).map_err(core_error)?;
-        Ok(PyRobot {
-            robot: Robot::m16ib_with_payload(payload),
-            payload,
-        })
+        Ok(PyRobot { robot: Robot::m16ib_with_payload(payload), payload })
     }
 
     /// `Robot(...)` is `Robot.m16ib(...)`.
@@ -234,36 +196,32 @@ impl PyRobot {
     /// (6,) lower joint limits θ_min (rad).
     #[getter]
     fn q_min<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.robot.q_min)
+        PyArray1::from_slice(py, self.robot.q_min())
     }
 
     /// (6,) upper joint limits θ_max (rad).
     #[getter]
     fn q_max<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.robot.q_max)
+        PyArray1::from_slice(py, self.robot.q_max())
     }
 
     /// (6,) maximum joint speeds (rad/s).
     #[getter]
     fn qd_max<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.robot.qd_max)
+        PyArray1::from_slice(py, self.robot.qd_max())
     }
 
     /// (3,) gravity in the base frame (m/s²): [0, 0, −9.81].
     #[getter]
     fn gravity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, self.robot.gravity.as_slice())
+        PyArray1::from_slice(py, self.robot.gravity().as_slice())
     }
 
     /// (6, 3) DH table, one row per member: a_i (m), b_i (m), α_i (rad).
     #[getter]
     fn dh<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v = self
-            .robot
-            .dh
-            .iter()
-            .flat_map(|r| [r.a, r.b, r.alpha])
-            .collect();
+        let rows = self.robot.dh().ok_or_else(|| internal("the M-16iB has a DH chain"))?;
+        let v = rows.iter().flat_map(|r| [r.a, r.b, r.alpha]).collect();
         Ok(new_array(py, &[NJ, 3], v)?.into_any())
     }
 
@@ -281,9 +239,7 @@ impl PyRobot {
     ///     (4, 4) or (N, 4, 4) homogeneous transform [[Q, p], [0, 1]]: rotation Q
     ///     of F_7 and position p of its origin O_7 (m), both in the base frame.
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.map_q(py, q, &[4, 4], "fk", |r, q| {
-            rows4(&r.fk(q).to_homogeneous())
-        })
+        self.map_q(py, q, &[4, 4], "fk", |r, q| rows4(&r.fk(q).to_homogeneous()))
     }
 
     /// Geometric Jacobian of O_7: the twist [ω; v] of F_7 (base frame) is J(θ) θ̇.
@@ -332,20 +288,11 @@ impl PyRobot {
         let opts = ik_options(options, "ik", &[])?;
         let m = matrix4(pose, "pose")?;
         let last = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]];
-        if last
-            .iter()
-            .zip([0.0, 0.0, 0.0, 1.0])
-            .any(|(a, b)| (a - b).abs() > 1e-9)
-        {
-            return Err(value_error(
-                "pose",
-                format!("the last row must be [0, 0, 0, 1], got {last:?}"),
-            ));
+        if last.iter().zip([0.0, 0.0, 0.0, 1.0]).any(|(a, b)| (a - b).abs() > 1e-9) {
+            return Err(value_error("pose", format!("the last row must be [0, 0, 0, 1], got {last:?}")));
         }
         let rot = m.fixed_view::<3, 3>(0, 0).into_owned();
-        if (rot.transpose() * rot - Matrix3::identity()).amax() > 1e-9
-            || (rot.determinant() - 1.0).abs() > 1e-9
-        {
+        if (rot.transpose() * rot - Matrix3::identity()).amax() > 1e-9 || (rot.determinant() - 1.0).abs() > 1e-9 {
             return Err(value_error(
                 "pose",
                 format!(
@@ -354,15 +301,10 @@ impl PyRobot {
                 ),
             ));
         }
-        let target = make_pose(
-            m.fixed_view::<3, 3>(0, 0).into_owned(),
-            m.fixed_view::<3, 1>(0, 3).into_owned(),
-        );
+        let target = make_pose(m.fixed_view::<3, 3>(0, 0).into_owned(), m.fixed_view::<3, 1>(0, 3).into_owned());
         let q0 = vector6(q0, "q0")?;
         let robot = &self.robot;
-        let sol = py
-            .detach(|| robot.ik(&target, &q0, &opts))
-            .map_err(core_error)?;
+        let sol = py.detach(|| robot.ik(&target, &q0, &opts)).map_err(core_error)?;
         Ok(PyArray1::from_slice(py, sol.q.as_slice()))
     }
 
@@ -390,18 +332,11 @@ impl PyRobot {
         if let (Some(a), Some(b), Some(c)) = (fast6(q), fast6(qd), fast6(qdd)) {
             let tau = robot.rnea(&finite6("q", a)?, &finite6("qd", b)?, &finite6("qdd", c)?);
             if !tau.iter().all(|x| x.is_finite()) {
-                return Err(value_error(
-                    "rnea",
-                    "the torques are not finite: the inputs are too large",
-                ));
+                return Err(value_error("rnea", "the torques are not finite: the inputs are too large"));
             }
             return Ok(PyArray1::from_slice(py, tau.as_slice()).into_any());
         }
-        let (q, qd, qdd) = (
-            States::new(q, "q")?,
-            States::new(qd, "qd")?,
-            States::new(qdd, "qdd")?,
-        );
+        let (q, qd, qdd) = (States::new(q, "q")?, States::new(qd, "qd")?, States::new(qdd, "qdd")?);
         same_shape("q", &q, "qd", &qd)?;
         same_shape("q", &q, "qdd", &qdd)?;
         match q.batch {
@@ -412,10 +347,7 @@ impl PyRobot {
                     &finite6("qdd", qdd.single())?,
                 );
                 if !tau.iter().all(|x| x.is_finite()) {
-                    return Err(value_error(
-                        "rnea",
-                        "the torques are not finite: the inputs are too large",
-                    ));
+                    return Err(value_error("rnea", "the torques are not finite: the inputs are too large"));
                 }
                 Ok(PyArray1::from_slice(py, tau.as_slice()).into_any())
             }
@@ -424,29 +356,13 @@ impl PyRobot {
                 let out = zeros(py, &[n, NJ])?;
                 // SAFETY: `out` is new and no other reference to its data exists.
                 let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
-                let consts = rnea_lanes::Consts::new(robot);
                 py.detach(|| {
-                    for_each_chunk(NJ, o, |first, tau| {
-                        let rows = first * NJ..first * NJ + tau.len();
-                        let (q, qd, qdd) = (&x[rows.clone()], &xd[rows.clone()], &xdd[rows]);
-                        // Refuse the chunk's first non-finite row before computing.
-                        let finite = |x: &[f64]| x.iter().all(|v| v.is_finite());
-                        let all_finite = finite(q) && finite(qd) && finite(qdd);
-                        for j in (0..tau.len() / NJ).filter(|_| !all_finite) {
-                            row6(q, j, "q")
-                                .and(row6(qd, j, "qd"))
-                                .and(row6(qdd, j, "qdd"))
-                                .map_err(|e| BadRow {
-                                    row: first + j,
-                                    ..e
-                                })?;
-                        }
-                        rnea_lanes::rnea_rows(robot, &consts, q, qd, qdd, tau);
-                        match tau.iter().position(|t| !t.is_finite()) {
-                            Some(p) => Err(BadRow::overflow(first + p / NJ, "rnea")),
-                            None => Ok(()),
-                        }
-                    })
+                    first_bad_row(&[("q", x), ("qd", xd), ("qdd", xdd)])?;
+                    m16ib_core::batch::rnea_batch(robot, x, xd, xdd, o, 0).map_err(|_| BadRow::overflow(0, "rnea"))?;
+                    match first_non_finite_row(o) {
+                        Some(k) => Err(BadRow::overflow(k, "rnea")),
+                        None => Ok(()),
+                    }
                 })
                 .map_err(|e| bad_row_error(e, &[("q", x), ("qd", xd), ("qdd", xdd)]))?;
                 Ok(out.into_any())
@@ -470,11 +386,7 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<PyDynamics> {
-        let (q, qd, qdd) = (
-            States::new(q, "q")?,
-            States::new(qd, "qd")?,
-            States::new(qdd, "qdd")?,
-        );
+        let (q, qd, qdd) = (States::new(q, "q")?, States::new(qd, "qd")?, States::new(qdd, "qdd")?);
         same_shape("q", &q, "qd", &qd)?;
         same_shape("q", &q, "qdd", &qdd)?;
         let robot = &self.robot;
@@ -483,10 +395,7 @@ impl PyRobot {
             let mut v = [0.0; DYN_WIDTH];
             v[..NJ].copy_from_slice(d.tau.as_slice());
             for (m, s) in d.members.iter().enumerate() {
-                for (j, x) in [s.omega, s.omega_dot, s.c, s.c_dot, s.c_ddot, s.f, s.sigma]
-                    .iter()
-                    .enumerate()
-                {
+                for (j, x) in [s.omega, s.omega_dot, s.c, s.c_dot, s.c_ddot, s.f, s.sigma].iter().enumerate() {
                     let at = NJ + (m * 7 + j) * 3;
                     v[at..at + 3].copy_from_slice(x.as_slice());
                 }
@@ -495,16 +404,10 @@ impl PyRobot {
         };
         let (n, flat) = match q.batch {
             None => {
-                let v = kernel(
-                    &finite6("q", q.single())?,
-                    &finite6("qd", qd.single())?,
-                    &finite6("qdd", qdd.single())?,
-                );
+                let v =
+                    kernel(&finite6("q", q.single())?, &finite6("qd", qd.single())?, &finite6("qdd", qdd.single())?);
                 if !v.iter().all(|x| x.is_finite()) {
-                    return Err(value_error(
-                        "inverse_dynamics",
-                        "the result is not finite: the inputs are too large",
-                    ));
+                    return Err(value_error("inverse_dynamics", "the result is not finite: the inputs are too large"));
                 }
                 (None, v.to_vec())
             }
@@ -513,17 +416,11 @@ impl PyRobot {
                 let mut flat = Vec::new();
                 n.checked_mul(DYN_WIDTH)
                     .and_then(|len| flat.try_reserve_exact(len).ok())
-                    .ok_or_else(|| {
-                        PyMemoryError::new_err(format!("no memory for {n} states' dynamics"))
-                    })?;
+                    .ok_or_else(|| PyMemoryError::new_err(format!("no memory for {n} states' dynamics")))?;
                 flat.resize(n * DYN_WIDTH, 0.0);
                 py.detach(|| {
                     for_each_row(DYN_WIDTH, &mut flat, |k, row| {
-                        let v = kernel(
-                            &row6(x, k, "q")?,
-                            &row6(xd, k, "qd")?,
-                            &row6(xdd, k, "qdd")?,
-                        );
+                        let v = kernel(&row6(x, k, "q")?, &row6(xd, k, "qd")?, &row6(xdd, k, "qdd")?);
                         put(row, &v, k, "inverse_dynamics")
                     })
                 })
@@ -572,9 +469,7 @@ impl PyDynamics {
         let rows = n.unwrap_or(1);
         let lead: Vec<usize> = n.into_iter().collect();
         let shape = |tail: &[usize]| -> Vec<usize> { lead.iter().chain(tail).copied().collect() };
-        let tau: Vec<f64> = (0..rows)
-            .flat_map(|k| flat[k * DYN_WIDTH..k * DYN_WIDTH + NJ].iter().copied())
-            .collect();
+        let tau: Vec<f64> = (0..rows).flat_map(|k| flat[k * DYN_WIDTH..k * DYN_WIDTH + NJ].iter().copied()).collect();
         let field = |j: usize| -> PyResult<Py<PyAny>> {
             let v: Vec<f64> = (0..rows)
                 .flat_map(|k| {

@@ -90,7 +90,7 @@ impl PyTrajectory {
             "<m16ib.Trajectory: {} samples, dt = {} s, payload {} kg>",
             self.traj.len(),
             self.traj.dt,
-            self.robot.members[NJ].mass
+            self.robot.payload().mass
         )
     }
 
@@ -112,8 +112,7 @@ impl PyTrajectory {
     ///     OSError: the file cannot be written.
     fn write_trj(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         let text = trj::to_trj_string(&self.traj);
-        py.detach(|| output::write_atomic(&path, text.as_bytes()))
-            .map_err(core_error)
+        py.detach(|| output::write_atomic(&path, text.as_bytes())).map_err(core_error)
     }
 
     /// Writes `to_csv_string()` to `path` atomically; the same bytes as the CLI's lift.csv.
@@ -122,8 +121,7 @@ impl PyTrajectory {
     ///     OSError: the file cannot be written.
     fn write_csv(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         let text = csv::to_csv_string(&self.traj);
-        py.detach(|| output::write_atomic(&path, text.as_bytes()))
-            .map_err(core_error)
+        py.detach(|| output::write_atomic(&path, text.as_bytes())).map_err(core_error)
     }
 
     /// Per joint: peak |τ| and when, peak |θ̇| against the speed limit, and the
@@ -214,8 +212,6 @@ pub fn lift(
     }
     spec.ik = ik_options(options, "lift", &[])?;
     let robot = Robot::m16ib_with_payload(Payload::point(mass).map_err(core_error)?);
-    let traj = py
-        .detach(|| m16ib_core::lift::lift(&robot, &spec))
-        .map_err(core_error)?;
+    let traj = py.detach(|| m16ib_core::lift::lift(&robot, &spec)).map_err(core_error)?;
     PyTrajectory::new(py, robot, traj)
 }

@@ -1,0 +1,182 @@
+//! Command-line arguments.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Plan a FANUC M-16iB motion and report every joint motor's torque.
+#[derive(Debug, Parser)]
+#[command(name = "m16ib", version, about, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Lift a payload along a straight line (the report's task) and compute the joint torques.
+    Lift(LiftArgs),
+    /// Compute the joint torques of a trajectory file (.trj, or the CSV `lift` writes) and check its limits.
+    Dynamics(DynamicsArgs),
+    /// Write the URDF of the built-in M-16iB model (for Pinocchio, MuJoCo, PyBullet, RViz).
+    Urdf(UrdfArgs),
+}
+
+/// `--no-mcap` and `--no-plots`, shared by `lift` and `dynamics`.
+#[derive(Debug, Args)]
+pub struct VisualArgs {
+    /// Do not write the Foxglove log and layout (<stem>.mcap, <stem>.layout.json).
+    #[arg(long)]
+    pub no_mcap: bool,
+    /// Do not write the PNG figures in plots/.
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+/// `--limits` and `--strict`, shared by `lift` and `dynamics`.
+#[derive(Debug, Args)]
+pub struct LimitsArgs {
+    /// JSON file of joint limits (keys angle_min_deg, angle_max_deg, speed_deg_s,
+    /// acceleration_deg_s2, torque_nm; six values or null each) overriding the defaults
+    /// (the report's joint ranges, the FANUC joint speeds).
+    #[arg(long, value_name = "FILE")]
+    pub limits: Option<PathBuf>,
+    /// Exit with code 3 when a limit is exceeded (the outputs are still written).
+    #[arg(long)]
+    pub strict: bool,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct DynamicsArgs {
+    /// The trajectory: a .trj file (the report's format), or a .csv as `lift` writes it.
+    #[arg(long, value_name = "FILE")]
+    pub trj: PathBuf,
+    /// The robot: a URDF file with a chain of six revolute/continuous joints from its root
+    /// link to its tip link (default: the built-in M-16iB of the report).
+    #[arg(long, value_name = "FILE.urdf")]
+    pub robot: Option<PathBuf>,
+    /// Payload mass (kg), a point mass at the flange (F_7; a URDF robot's tip link).
+    #[arg(long, value_name = "KG", default_value_t = 2.0, value_parser = finite_f64)]
+    pub mass: f64,
+    /// How joint rates and accelerations are obtained from the samples.
+    #[arg(long, value_enum, default_value_t = SampleRatesArg::Central)]
+    pub rates: SampleRatesArg,
+    /// Output folder (created if needed); receives <file stem>.csv, .mcap, .layout.json and plots/.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub limits: LimitsArgs,
+    #[command(flatten)]
+    pub visuals: VisualArgs,
+}
+
+/// `dynamics --rates` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SampleRatesArg {
+    /// Second-order central differences, second-order one-sided at both ends.
+    Central,
+    /// Backward differences (the report's Annex), first order.
+    Backward,
+    /// Backward differences and a 4-tap moving average (as the report plots them).
+    BackwardFiltered,
+    /// The qd and qdd columns of the input CSV.
+    File,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct UrdfArgs {
+    /// Payload mass (kg), a point mass rigidly attached at tool0 (the report's F_7).
+    #[arg(long, value_name = "KG", default_value_t = 0.0, value_parser = finite_f64)]
+    pub mass: f64,
+    /// Output file (written atomically); standard output when absent.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct LiftArgs {
+    /// The robot: a URDF file with a chain of six revolute/continuous joints from its root
+    /// link to its tip link (default: the built-in M-16iB of the report).
+    #[arg(long, value_name = "FILE.urdf")]
+    pub robot: Option<PathBuf>,
+    /// Payload mass (kg), a point mass at the flange (F_7; a URDF robot's tip link), added to
+    /// whatever the URDF already carries there.
+    #[arg(long, value_name = "KG", default_value_t = 2.0, value_parser = finite_f64)]
+    pub mass: f64,
+    /// Distance travelled (m).
+    #[arg(long, value_name = "M", default_value_t = 0.2, value_parser = finite_f64)]
+    pub height: f64,
+    /// Duration of the motion (s).
+    #[arg(long, value_name = "S", default_value_t = 10.0, value_parser = finite_f64)]
+    pub time: f64,
+    /// Sample period (s); must divide --time into whole steps.
+    #[arg(long, value_name = "S", default_value_t = 0.04, value_parser = finite_f64)]
+    pub dt: f64,
+    /// Start point of the flange origin in the base frame (m).
+    #[arg(long, value_name = "X,Y,Z", default_value = "-0.2,0.6,0.38", value_parser = vec3)]
+    pub start: [f64; 3],
+    /// Direction of motion in the base frame (normalised).
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1", value_parser = vec3)]
+    pub direction: [f64; 3],
+    /// IK start guess for the first path point (rad); the default is the report's t0, meant
+    /// for the built-in model (give your own for a URDF robot).
+    #[arg(long, value_name = "Q1,…,Q6", value_parser = vec6)]
+    pub q0: Option<[f64; 6]>,
+    /// How joint rates and accelerations are obtained.
+    #[arg(long, value_enum, default_value_t = Rates::Exact)]
+    pub rates: Rates,
+    /// Output folder (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub limits: LimitsArgs,
+    #[command(flatten)]
+    pub visuals: VisualArgs,
+}
+
+/// `--rates` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Rates {
+    /// θ̇ = J⁻¹ẋ, θ̈ = J⁻¹(ẍ − J̇θ̇), exact on the path.
+    Exact,
+    /// Backward differences of the IK samples (the report's Annex).
+    FiniteDifference,
+    /// Backward differences and a 4-tap moving average (as the report plots them).
+    FiniteDifferenceFiltered,
+}
+
+/// An f64 that is not NaN or infinite.
+fn finite_f64(s: &str) -> Result<f64, String> {
+    let x: f64 = s.trim().parse().map_err(|_| format!("'{s}' is not a number"))?;
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(format!("'{s}' is not a finite number"))
+    }
+}
+
+/// N comma-separated finite numbers.
+fn vector<const N: usize>(s: &str, shape: &str) -> Result<[f64; N], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != N {
+        return Err(format!("'{s}' is not {N} comma-separated numbers {shape}"));
+    }
+    let mut v = [0.0; N];
+    for (x, p) in v.iter_mut().zip(parts) {
+        *x = finite_f64(p)?;
+    }
+    Ok(v)
+}
+
+/// Three comma-separated finite numbers.
+fn vec3(s: &str) -> Result<[f64; 3], String> {
+    vector(s, "X,Y,Z")
+}
+
+/// Six comma-separated finite numbers.
+fn vec6(s: &str) -> Result<[f64; 6], String> {
+    vector(s, "Q1,Q2,Q3,Q4,Q5,Q6")
+}

@@ -1,0 +1,90 @@
+//! `m16ib lift`: the report's job end to end.
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use m16ib_core::lift::{lift, LiftSpec, REPORT_Q0};
+use m16ib_core::path::LinePath;
+use m16ib_core::rates::RateMethod;
+use m16ib_core::summary::Summary;
+use m16ib_core::{csv, trj, Error, Result};
+use nalgebra::{Vector3, Vector6};
+
+use clap::ValueEnum;
+
+use crate::args::{LiftArgs, Rates};
+use crate::outputs;
+use crate::robot_arg::load_robot;
+use crate::verdict;
+
+/// The FANUC M-16iB/20's rated payload (kg).
+const RATED_PAYLOAD: f64 = 20.0;
+
+pub fn run(a: &LiftArgs) -> Result<ExitCode> {
+    let started = Instant::now();
+    let robot = load_robot(a.robot.as_deref(), a.mass)?;
+    let limits = verdict::load(&a.limits, &robot)?;
+    let direction = Vector3::from(a.direction);
+    let norm = direction.norm();
+    if norm == 0.0 {
+        return Err(Error::invalid("direction", format!("{:?}", a.direction), "must not be the zero vector"));
+    }
+    let spec = LiftSpec {
+        path: LinePath {
+            start: Vector3::from(a.start),
+            direction: direction / norm,
+            height: a.height,
+            duration: a.time,
+            dt: a.dt,
+            ..LinePath::default()
+        },
+        rates: match a.rates {
+            Rates::Exact => RateMethod::Exact,
+            Rates::FiniteDifference => RateMethod::FiniteDifference,
+            Rates::FiniteDifferenceFiltered => RateMethod::FiniteDifferenceFiltered,
+        },
+        q0: Vector6::from(a.q0.unwrap_or(REPORT_Q0)),
+        ..LiftSpec::default()
+    };
+    spec.path.validate()?;
+    let traj = lift(&robot, &spec)?;
+    let computed = started.elapsed();
+
+    let files = vec![
+        ("lift.trj".to_string(), trj::to_trj_string(&traj).into_bytes()),
+        ("lift.csv".to_string(), csv::to_csv_string(&traj).into_bytes()),
+    ];
+    let written = outputs::write(&a.out, "lift", files, &robot, &traj, &a.visuals)?;
+
+    let summary = Summary::with_limits(&limits, &traj);
+    let d = spec.path.direction;
+    say!(
+        "m16ib lift: {} kg, {} m along ({:.3}, {:.3}, {:.3}) from ({}, {}, {}) m in {} s, dt {} s, {} rates",
+        a.mass,
+        a.height,
+        d.x,
+        d.y,
+        d.z,
+        a.start[0],
+        a.start[1],
+        a.start[2],
+        a.time,
+        a.dt,
+        a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+    );
+    if let Some(path) = &a.robot {
+        say!("robot '{}' from {}", robot.names().robot, path.display());
+    }
+    say_raw!("{summary}");
+    let code = verdict::report(&a.limits, &limits, &traj);
+    if a.robot.is_none() && a.mass > RATED_PAYLOAD {
+        say!("warning: {} kg is above the M-16iB/20's rated payload of {RATED_PAYLOAD} kg", a.mass);
+    }
+    let iters = traj.ik_iterations.iter().max().copied().unwrap_or(0);
+    say!("IK: at most {iters} iterations per point");
+    for p in &written {
+        say!("wrote {}", p.display());
+    }
+    say!("took {:.2} ms ({:.2} ms computing)", started.elapsed().as_secs_f64() * 1e3, computed.as_secs_f64() * 1e3);
+    Ok(code)
+}
