@@ -242,6 +242,8 @@ def test_lift_arguments(traj):
     np.testing.assert_array_equal(short.qd[0], np.zeros(6))
     sideways = m16ib.lift(direction=(1.0, 0.0, 0.0), height=0.05, time=1.0, dt=0.01)
     assert len(sideways) == 101
+    # The direction is normalised, as the CLI's --direction.
+    np.testing.assert_array_equal(m16ib.lift(direction=(0, 0, 5)).q, traj.q)
 
 
 def parse_csv(text):
@@ -283,9 +285,11 @@ def test_lift_equals_the_cli_lift_csv(traj, tmp_path):
         pytest.skip(f"the CLI wrote no lift.csv (exit {run.returncode}): not implemented on this branch yet")
     check_csv_equals_arrays(csv.read_text(), traj)
     assert csv.read_bytes() == traj.to_csv_string().encode()
-    trj = out / "lift.trj"
-    if trj.exists():
-        assert trj.read_bytes() == traj.to_trj_string().encode()
+    assert (out / "lift.trj").read_bytes() == traj.to_trj_string().encode()
+    mcap = tmp_path / "py.mcap"
+    traj.write_mcap(mcap)
+    assert mcap.read_bytes()[:8] == b"\x89MCAP0\r\n"
+    assert mcap.read_bytes() == (out / "lift.mcap").read_bytes()
 
 
 def test_write_trj_follows_the_report_format(traj, tmp_path):
@@ -343,3 +347,36 @@ def test_batch_rnea_releases_the_gil(robot, rng):
     worker.join()
     assert done[0].shape == (n, 6)
     assert pause < 0.5 * call, (pause, call)
+
+
+def test_read_trj_round_trip(traj, tmp_path):
+    path = tmp_path / "lift.trj"
+    traj.write_trj(path)
+    back = m16ib.read_trj(path)
+    assert len(back) == 251 and back.dt == traj.dt
+    np.testing.assert_array_equal(back.t, traj.t)
+    np.testing.assert_allclose(back.q, traj.q, atol=5e-10)  # %5.9f
+    assert back.qd is None and back.qdd is None and back.tau is None and back.ik_iterations is None
+    assert back.to_trj_string() == path.read_text()  # 9 decimals read and written back: the same text
+    for method in ("to_csv_string", "summary"):
+        with pytest.raises(ValueError, match="angles only"):
+            getattr(back, method)()
+    with pytest.raises(ValueError, match="angles only"):
+        back.write_csv(tmp_path / "x.csv")
+    with pytest.raises(ValueError, match="angles only"):
+        back.write_mcap(tmp_path / "x.mcap")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["lift.trj"]
+
+
+def test_read_trj_errors(tmp_path):
+    bad = tmp_path / "bad.trj"
+    bad.write_text("         2    0.04000 \n0 0 0 0 0 0 1\n")
+    with pytest.raises(ValueError, match="bad.trj:"):
+        m16ib.read_trj(bad)
+    with pytest.raises(FileNotFoundError):
+        m16ib.read_trj(tmp_path / "missing.trj")
+
+
+def test_write_plots(traj, tmp_path):
+    written = traj.write_plots(tmp_path / "plots")
+    assert written and all(pathlib.Path(p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in written)

@@ -160,7 +160,7 @@ def test_unknown_keyword_is_a_type_error(robot):
         ("dt", [0.04]),
         ("start", (0.0, math.nan, 0.0)),
         ("start", (0.0, 0.0)),
-        ("direction", (0.0, 0.0, 2.0)),
+        ("direction", (0.0, 0.0, 0.0)),
         ("direction", "up"),
         ("orientation", np.diag([1.0, 1.0, -1.0])),
         ("orientation", np.eye(4)),

@@ -47,6 +47,7 @@ fn m16ib_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::PyDynamics>()?;
     m.add_class::<trajectory::PyTrajectory>()?;
     m.add_function(wrap_pyfunction!(trajectory::lift, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory::read_trj, m)?)?;
     m.add("IkError", py.get_type::<IkError>())?;
     m.add("REPORT_Q0", m16ib_core::lift::REPORT_Q0)?;
     let qf = m16ib_core::path::report_orientation();

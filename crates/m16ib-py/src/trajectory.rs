@@ -7,43 +7,48 @@ use m16ib_core::lift::LiftSpec;
 use m16ib_core::robot::NJ;
 use m16ib_core::summary::Summary;
 use m16ib_core::{csv, output, trj, Payload, Robot, Trajectory};
+use m16ib_viz::McapOptions;
 use nalgebra::Vector6;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::arrays::{matrix3, new_array, vector3, vector6};
+use crate::arrays::{matrix3, new_array, value_error, vector3, vector6};
 use crate::core_error;
 use crate::options::{ik_options, rate_method, real};
 
-/// A sampled joint trajectory with its torques, as `lift` returns it.
+/// A sampled joint trajectory with its torques, as `lift` returns it (or its
+/// angles alone, as `read_trj` returns them).
 ///
-/// Arrays (read-only numpy views of the trajectory; copy them to modify):
-/// t (N,) time (s) from 0; q (N, 6) joint angles θ (rad); qd (N, 6) rates θ̇
-/// (rad/s); qdd (N, 6) accelerations θ̈ (rad/s²); tau (N, 6) motor torques τ
-/// (N·m); ik_iterations (N,) IK iterations per sample.
+/// Arrays (read-only numpy arrays; copy them to modify): t (N,) time (s) from
+/// 0; q (N, 6) joint angles θ (rad); qd (N, 6) rates θ̇ (rad/s); qdd (N, 6)
+/// accelerations θ̈ (rad/s²); tau (N, 6) motor torques τ (N·m); ik_iterations
+/// (N,) IK iterations per sample. qd, qdd, tau and ik_iterations are None for a
+/// trajectory read from a .trj file.
 #[pyclass(name = "Trajectory", module = "m16ib", frozen)]
 pub struct PyTrajectory {
     traj: Trajectory,
-    robot: Robot,
+    /// The model it was planned with (None when read from a file).
+    robot: Option<Robot>,
     /// (N,) t_k = k·dt (s).
     #[pyo3(get)]
     t: Py<PyArray1<f64>>,
     /// (N, 6) joint angles θ (rad).
     #[pyo3(get)]
     q: Py<PyArray2<f64>>,
-    /// (N, 6) joint rates θ̇ (rad/s).
+    /// (N, 6) joint rates θ̇ (rad/s), or None.
     #[pyo3(get)]
-    qd: Py<PyArray2<f64>>,
-    /// (N, 6) joint accelerations θ̈ (rad/s²).
+    qd: Option<Py<PyArray2<f64>>>,
+    /// (N, 6) joint accelerations θ̈ (rad/s²), or None.
     #[pyo3(get)]
-    qdd: Py<PyArray2<f64>>,
-    /// (N, 6) motor torques τ (N·m), positive about each joint's z axis.
+    qdd: Option<Py<PyArray2<f64>>>,
+    /// (N, 6) motor torques τ (N·m), positive about each joint's z axis, or None.
     #[pyo3(get)]
-    tau: Py<PyArray2<f64>>,
-    /// (N,) IK iterations per sample.
+    tau: Option<Py<PyArray2<f64>>>,
+    /// (N,) IK iterations per sample, or None.
     #[pyo3(get)]
-    ik_iterations: Py<PyArray1<u64>>,
+    ik_iterations: Option<Py<PyArray1<u64>>>,
 }
 
 /// A read-only (N, 6) array of `rows`.
@@ -55,21 +60,43 @@ fn frozen_rows<'py>(py: Python<'py>, rows: &[Vector6<f64>]) -> PyResult<Py<PyArr
 }
 
 impl PyTrajectory {
-    fn new(py: Python<'_>, robot: Robot, traj: Trajectory) -> PyResult<Self> {
+    fn new(py: Python<'_>, robot: Option<Robot>, traj: Trajectory) -> PyResult<Self> {
+        let n = traj.len();
         let t = PyArray1::from_slice(py, &traj.t);
         t.readwrite().make_nonwriteable();
-        let it = PyArray1::from_iter(py, traj.ik_iterations.iter().map(|&k| k as u64));
-        it.readwrite().make_nonwriteable();
+        let rows = |x: &[Vector6<f64>]| -> PyResult<Option<Py<PyArray2<f64>>>> {
+            if x.len() == n && n > 0 {
+                frozen_rows(py, x).map(Some)
+            } else {
+                Ok(None)
+            }
+        };
+        let ik_iterations = (traj.ik_iterations.len() == n && n > 0).then(|| {
+            let it = PyArray1::from_iter(py, traj.ik_iterations.iter().map(|&k| k as u64));
+            it.readwrite().make_nonwriteable();
+            it.unbind()
+        });
         Ok(PyTrajectory {
             t: t.unbind(),
             q: frozen_rows(py, &traj.q)?,
-            qd: frozen_rows(py, &traj.qd)?,
-            qdd: frozen_rows(py, &traj.qdd)?,
-            tau: frozen_rows(py, &traj.tau)?,
-            ik_iterations: it.unbind(),
+            qd: rows(&traj.qd)?,
+            qdd: rows(&traj.qdd)?,
+            tau: rows(&traj.tau)?,
+            ik_iterations,
             traj,
             robot,
         })
+    }
+
+    /// The model, when the trajectory has rates and torques (made by `lift`).
+    fn planned(&self, what: &str) -> PyResult<&Robot> {
+        match (&self.robot, self.tau.is_some()) {
+            (Some(robot), true) => Ok(robot),
+            _ => Err(PyValueError::new_err(format!(
+                "{what}: this trajectory has joint angles only (read from a .trj file): \
+                 it has no rates and torques to write"
+            ))),
+        }
     }
 }
 
@@ -86,12 +113,15 @@ impl PyTrajectory {
     }
 
     fn __repr__(&self) -> String {
-        format!(
-            "<m16ib.Trajectory: {} samples, dt = {} s, payload {} kg>",
-            self.traj.len(),
-            self.traj.dt,
-            self.robot.payload().mass
-        )
+        match &self.robot {
+            Some(r) => format!(
+                "<m16ib.Trajectory: {} samples, dt = {} s, payload {} kg>",
+                self.traj.len(),
+                self.traj.dt,
+                r.payload().mass
+            ),
+            None => format!("<m16ib.Trajectory: {} samples, dt = {} s, angles only>", self.traj.len(), self.traj.dt),
+        }
     }
 
     /// The report's `.trj` text: a header line (point count, dt) then one
@@ -102,8 +132,9 @@ impl PyTrajectory {
 
     /// The CSV text: header `t,q1..q6,qd1..qd6,qdd1..qdd6,tau1..tau6`, SI
     /// units, every value the shortest decimal that reads back to the same float.
-    fn to_csv_string(&self) -> String {
-        csv::to_csv_string(&self.traj)
+    fn to_csv_string(&self) -> PyResult<String> {
+        self.planned("to_csv_string")?;
+        Ok(csv::to_csv_string(&self.traj))
     }
 
     /// Writes `to_trj_string()` to `path` atomically (a temporary file beside it, then a rename).
@@ -120,20 +151,60 @@ impl PyTrajectory {
     /// Raises:
     ///     OSError: the file cannot be written.
     fn write_csv(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        self.planned("write_csv")?;
         let text = csv::to_csv_string(&self.traj);
         py.detach(|| output::write_atomic(&path, text.as_bytes())).map_err(core_error)
     }
 
+    /// Writes the MCAP log Foxglove opens (the arm moving in 3D, joint states,
+    /// torques, end-effector motion, joint wrenches) atomically; the same bytes
+    /// as the CLI's lift.mcap.
+    ///
+    /// Raises:
+    ///     OSError: the file cannot be written.
+    fn write_mcap(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        let robot = self.planned("write_mcap")?;
+        let traj = &self.traj;
+        py.detach(|| m16ib_viz::write_mcap(&path, robot, traj, &McapOptions::default())).map_err(core_error)
+    }
+
+    /// Draws the report's figures (joint angles, rates, torques, path …) as PNG
+    /// files into the folder `dir` (created if missing), as the CLI's plots/.
+    ///
+    /// Returns:
+    ///     The paths written, as strings.
+    fn write_plots(&self, py: Python<'_>, dir: PathBuf) -> PyResult<Vec<String>> {
+        let robot = self.planned("write_plots")?;
+        let traj = &self.traj;
+        let written = py.detach(|| m16ib_viz::write_plots(&dir, robot, traj)).map_err(core_error)?;
+        Ok(written.iter().map(|p| p.display().to_string()).collect())
+    }
+
     /// Per joint: peak |τ| and when, peak |θ̇| against the speed limit, and the
     /// smallest margin to the joint range, as a printable table.
-    fn summary(&self) -> String {
-        Summary::new(&self.robot, &self.traj).to_string()
+    fn summary(&self) -> PyResult<String> {
+        Ok(Summary::new(self.planned("summary")?, &self.traj).to_string())
     }
 
     /// True when every joint speed is within its limit and every angle within its range.
-    fn within_limits(&self) -> bool {
-        Summary::new(&self.robot, &self.traj).within_limits()
+    fn within_limits(&self) -> PyResult<bool> {
+        Ok(Summary::new(self.planned("within_limits")?, &self.traj).within_limits())
     }
+}
+
+/// Reads a `.trj` file (the report's format) strictly, with the core's reader.
+///
+/// Returns:
+///     A `Trajectory` with t (N,) = k·dt (s) and q (N, 6) (rad); its qd, qdd
+///     and tau are None.
+///
+/// Raises:
+///     ValueError: the file is malformed (the message gives FILE:LINE).
+///     OSError: it cannot be read.
+#[pyfunction]
+pub fn read_trj(py: Python<'_>, path: PathBuf) -> PyResult<PyTrajectory> {
+    let file = py.detach(|| trj::read_trj(&path)).map_err(core_error)?;
+    PyTrajectory::new(py, None, file.to_trajectory())
 }
 
 /// The report's job: plan the lift of a block along a straight line and compute its torques.
@@ -149,7 +220,7 @@ impl PyTrajectory {
 ///     time: duration T (s), > 0. Default 10.0.
 ///     dt: sample period (s); time/dt must be whole. Default 0.04 (251 samples).
 ///     start: (3,) start point of O_7 in the base frame (m). Default (−0.2, 0.6, 0.38).
-///     direction: (3,) unit direction of motion, base frame. Default (0, 0, 1).
+///     direction: (3,) direction of motion, base frame (normalised, as the CLI does). Default (0, 0, 1).
 ///     orientation: (3, 3) constant rotation Q_f of F_7 in the base frame.
 ///         Default the report's [[0, −1, 0], [0, 0, 1], [−1, 0, 0]].
 ///     q0: (6,) IK start guess for the first sample (rad). Default REPORT_Q0.
@@ -199,7 +270,12 @@ pub fn lift(
         spec.path.start = vector3(s, "start")?;
     }
     if let Some(d) = direction {
-        spec.path.direction = vector3(d, "direction")?;
+        // Normalised, as the CLI's --direction.
+        let d = vector3(d, "direction")?;
+        if d.norm() == 0.0 {
+            return Err(value_error("direction", "must not be the zero vector"));
+        }
+        spec.path.direction = d / d.norm();
     }
     if let Some(o) = orientation {
         spec.path.orientation = matrix3(o, "orientation")?;
@@ -213,5 +289,5 @@ pub fn lift(
     spec.ik = ik_options(options, "lift", &[])?;
     let robot = Robot::m16ib_with_payload(Payload::point(mass).map_err(core_error)?);
     let traj = py.detach(|| m16ib_core::lift::lift(&robot, &spec)).map_err(core_error)?;
-    PyTrajectory::new(py, robot, traj)
+    PyTrajectory::new(py, Some(robot), traj)
 }

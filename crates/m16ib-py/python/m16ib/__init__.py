@@ -21,6 +21,7 @@ from ._m16ib import (
     Trajectory,
     __version__,
     lift,
+    read_trj,
 )
 
 __all__ = [
@@ -33,4 +34,5 @@ __all__ = [
     "Trajectory",
     "__version__",
     "lift",
+    "read_trj",
 ]

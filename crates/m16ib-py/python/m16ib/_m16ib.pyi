@@ -6,7 +6,7 @@ bad shapes, NaN/inf values and non-numeric data raise ValueError naming the argu
 """
 
 import os
-from typing import Literal, Tuple, Union
+from typing import List, Literal, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -125,7 +125,8 @@ class Dynamics:
         """Moment σ_i about O_i on member i from member i−1 (N·m), in F_i."""
 
 class Trajectory:
-    """A sampled joint trajectory with its torques (read-only arrays)."""
+    """A sampled joint trajectory with its torques (read-only arrays). From
+    read_trj: angles only (qd, qdd, tau and ik_iterations are None)."""
 
     @property
     def dt(self) -> float:
@@ -137,30 +138,37 @@ class Trajectory:
     def q(self) -> F64Array:
         """(N, 6) joint angles (rad)."""
     @property
-    def qd(self) -> F64Array:
+    def qd(self) -> Optional[F64Array]:
         """(N, 6) joint rates (rad/s)."""
     @property
-    def qdd(self) -> F64Array:
+    def qdd(self) -> Optional[F64Array]:
         """(N, 6) joint accelerations (rad/s²)."""
     @property
-    def tau(self) -> F64Array:
+    def tau(self) -> Optional[F64Array]:
         """(N, 6) motor torques (N·m)."""
     @property
-    def ik_iterations(self) -> npt.NDArray[np.uint64]:
+    def ik_iterations(self) -> Optional[npt.NDArray[np.uint64]]:
         """(N,) IK iterations per sample."""
     def __len__(self) -> int: ...
     def to_trj_string(self) -> str:
         """The report's .trj text."""
     def to_csv_string(self) -> str:
-        """The lift.csv text (shortest round-trip decimals)."""
+        """The lift.csv text (shortest round-trip decimals). ValueError without rates."""
     def write_trj(self, path: PathLike) -> None:
         """Writes the .trj file atomically. Raises OSError."""
     def write_csv(self, path: PathLike) -> None:
-        """Writes lift.csv atomically. Raises OSError."""
+        """Writes lift.csv atomically (the CLI's bytes). Raises OSError; ValueError without rates."""
+    def write_mcap(self, path: PathLike) -> None:
+        """Writes the Foxglove MCAP log atomically (the CLI's bytes). Raises OSError; ValueError without rates."""
+    def write_plots(self, dir: PathLike) -> List[str]:
+        """Writes the report's figures as PNG files into dir; returns their paths."""
     def summary(self) -> str:
         """Per-joint peak torque, speed against its limit, and range margin."""
     def within_limits(self) -> bool:
         """True when every speed is within its limit and every angle within its range."""
+
+def read_trj(path: PathLike) -> Trajectory:
+    """Reads a .trj file strictly: t (N,) s and q (N, 6) rad. ValueError (FILE:LINE) if malformed, OSError if unreadable."""
 
 def lift(
     mass: float = 2.0,
@@ -181,4 +189,4 @@ def lift(
     position_tolerance: float = 1e-12,
     orientation_tolerance: float = 1e-12,
 ) -> Trajectory:
-    """Plans the report's lift (mass kg, height m, time s, dt s) and computes its torques."""
+    """Plans the report's lift (mass kg, height m, time s, dt s; direction normalised) and computes its torques."""
