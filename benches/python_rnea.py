@@ -65,8 +65,7 @@ def main():
     args = ap.parse_args()
 
     print(f"m16ib {m16ib.__version__}, numpy {np.__version__}, Python {platform.python_version()}")
-    print(f"machine: {platform.machine()}, {os.cpu_count()} logical CPUs, "
-          f"RAYON_NUM_THREADS={os.environ.get('RAYON_NUM_THREADS', 'unset')}, "
+    print(f"machine: {platform.machine()}, {os.cpu_count()} logical CPUs (a batch uses them all), "
           f"load average {os.getloadavg()[0]:.2f} (wall times need an idle machine)")
 
     robot = m16ib.Robot.m16ib(payload=2.0)
