@@ -134,8 +134,8 @@ def assert_same_bits(a, b):
 
 
 def test_rnea_batch_equals_per_state_calls(robot, rng):
-    """The batch (lane-parallel, multi-threaded) gives the core's rnea bit for bit."""
-    for n in (1, 7, 8, 1029, m16ib.PARALLEL_MIN + 1001):  # remainders, one chunk, rayon
+    """The batch (the core's SIMD, multi-threaded rnea_batch) gives the one-state rnea bit for bit."""
+    for n in (1, 7, 8, 1029, 20_001):  # SIMD remainders, one thread, all cores
         q = random_states(rng, robot, n)
         qd, qdd = rng.normal(scale=3.0, size=(2, n, 6))
         tau = robot.rnea(q, qd, qdd)
@@ -146,7 +146,7 @@ def test_rnea_batch_equals_per_state_calls(robot, rng):
 
 def test_rnea_batch_bits_at_every_scale(robot, rng):
     """Tiny, zero, negative-zero, huge and far-out-of-range values: still bit for bit."""
-    n = 4000
+    n = 10_000
     scale = 10.0 ** rng.integers(-300, 60, size=(3, n, 6))
     q, qd, qdd = rng.normal(size=(3, n, 6)) * scale
     q[::7] = 0.0
