@@ -1,3 +1,8 @@
+import os
+import pathlib
+import shutil
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -23,3 +28,25 @@ def rng():
 def random_states(rng, robot, n):
     """n joint vectors uniformly inside the joint ranges (rad)."""
     return rng.uniform(robot.q_min, robot.q_max, size=(n, 6))
+
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+
+
+def run_cli(*args):
+    """Runs the `m16ib` CLI ($M16IB_CLI, or through cargo) and returns the finished process."""
+    cli = os.environ.get("M16IB_CLI")
+    cmd = [cli] if cli else ["cargo", "run", "--release", "-q", "-p", "m16ib-cli", "--"]
+    if not cli and shutil.which("cargo") is None:
+        pytest.skip("no cargo to run the CLI")
+    run = subprocess.run(cmd + [str(a) for a in args], cwd=REPO, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    return run
+
+
+def shared_testdata(name):
+    """../shared/testdata/NAME beside the repository, or a skip when it is absent."""
+    path = REPO.parent / "shared" / "testdata" / name
+    if not path.exists():
+        pytest.skip(f"{path} is absent (a user's clone has no ../shared)")
+    return path

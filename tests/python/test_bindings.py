@@ -2,20 +2,16 @@
 differences, IK round trips, batch against per-state calls, the report's
 static torques, and lift() against the core's own CSV and .trj writers."""
 
-import os
 import pathlib
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
 
 import m16ib
-from conftest import random_states
+from conftest import random_states, run_cli
 
-# The report's start pose is reached from REPORT_Q0 on this branch (NOTES.md item 7).
+# The report's start pose is reached from REPORT_Q0 (NOTES.md item 7).
 Q_START = np.array([1.951303, -0.883050, -2.258168, -2.761086, 1.571145, -3.141453])
-REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
 def skew_log(r):
@@ -272,17 +268,10 @@ def test_write_csv_holds_the_arrays_to_the_last_digit(traj, tmp_path):
 
 
 def test_lift_equals_the_cli_lift_csv(traj, tmp_path):
-    """Runs the CLI (`m16ib lift --out DIR`); skipped while the CLI has no lift command."""
-    cli = os.environ.get("M16IB_CLI")
-    cmd = [cli] if cli else ["cargo", "run", "--release", "-q", "-p", "m16ib-cli", "--"]
-    if not cli and shutil.which("cargo") is None:
-        pytest.skip("no cargo to run the CLI")
+    """Runs the CLI (`m16ib lift --out DIR`) and compares its files with lift()'s."""
     out = tmp_path / "out"
-    out.mkdir()
-    run = subprocess.run(cmd + ["lift", "--out", str(out)], cwd=REPO, capture_output=True, text=True)
+    run_cli("lift", "--out", out)
     csv = out / "lift.csv"
-    if run.returncode != 0 or not csv.exists():
-        pytest.skip(f"the CLI wrote no lift.csv (exit {run.returncode}): not implemented on this branch yet")
     check_csv_equals_arrays(csv.read_text(), traj)
     assert csv.read_bytes() == traj.to_csv_string().encode()
     assert (out / "lift.trj").read_bytes() == traj.to_trj_string().encode()

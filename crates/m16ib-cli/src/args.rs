@@ -22,6 +22,19 @@ pub enum Command {
     Urdf(UrdfArgs),
 }
 
+/// `--robot` and `--mass`, shared by `lift` and `dynamics`.
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    /// The robot: a URDF file with a chain of six revolute/continuous joints from its root
+    /// link to its tip link (default: the built-in M-16iB of the report).
+    #[arg(long = "robot", value_name = "FILE.urdf")]
+    pub urdf: Option<PathBuf>,
+    /// Payload mass (kg), a point mass at the flange (F_7; a URDF robot's tip link), added to
+    /// whatever the URDF already carries there.
+    #[arg(long, value_name = "KG", default_value_t = 2.0, value_parser = finite_f64)]
+    pub mass: f64,
+}
+
 /// `--no-mcap` and `--no-plots`, shared by `lift` and `dynamics`.
 #[derive(Debug, Args)]
 pub struct VisualArgs {
@@ -52,13 +65,8 @@ pub struct DynamicsArgs {
     /// The trajectory: a .trj file (the report's format), or a .csv as `lift` writes it.
     #[arg(long, value_name = "FILE")]
     pub trj: PathBuf,
-    /// The robot: a URDF file with a chain of six revolute/continuous joints from its root
-    /// link to its tip link (default: the built-in M-16iB of the report).
-    #[arg(long, value_name = "FILE.urdf")]
-    pub robot: Option<PathBuf>,
-    /// Payload mass (kg), a point mass at the flange (F_7; a URDF robot's tip link).
-    #[arg(long, value_name = "KG", default_value_t = 2.0, value_parser = finite_f64)]
-    pub mass: f64,
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// How joint rates and accelerations are obtained from the samples.
     #[arg(long, value_enum, default_value_t = SampleRatesArg::Central)]
     pub rates: SampleRatesArg,
@@ -98,14 +106,8 @@ pub struct UrdfArgs {
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct LiftArgs {
-    /// The robot: a URDF file with a chain of six revolute/continuous joints from its root
-    /// link to its tip link (default: the built-in M-16iB of the report).
-    #[arg(long, value_name = "FILE.urdf")]
-    pub robot: Option<PathBuf>,
-    /// Payload mass (kg), a point mass at the flange (F_7; a URDF robot's tip link), added to
-    /// whatever the URDF already carries there.
-    #[arg(long, value_name = "KG", default_value_t = 2.0, value_parser = finite_f64)]
-    pub mass: f64,
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Distance travelled (m).
     #[arg(long, value_name = "M", default_value_t = 0.2, value_parser = finite_f64)]
     pub height: f64,

@@ -17,7 +17,7 @@ use crate::verdict;
 
 pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let started = Instant::now();
-    let robot = load_robot(a.robot.as_deref(), a.mass)?;
+    let robot = load_robot(&a.robot)?;
     let limits = verdict::load(&a.limits, &robot)?;
     let stem = a
         .trj
@@ -43,10 +43,14 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     say!(
         "m16ib dynamics: {}, {} kg, dt {} s, {} rates{}",
         a.trj.display(),
-        a.mass,
+        a.robot.mass,
         traj.dt,
         a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default(),
-        a.robot.as_ref().map(|p| format!(", robot '{}' from {}", robot.names().robot, p.display())).unwrap_or_default()
+        a.robot
+            .urdf
+            .as_ref()
+            .map(|p| format!(", robot '{}' from {}", robot.names().robot, p.display()))
+            .unwrap_or_default()
     );
     say_raw!("{}", Summary::with_limits(&limits, &traj));
     let code = verdict::report(&a.limits, &limits, &traj);

@@ -22,7 +22,7 @@ const RATED_PAYLOAD: f64 = 20.0;
 
 pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     let started = Instant::now();
-    let robot = load_robot(a.robot.as_deref(), a.mass)?;
+    let robot = load_robot(&a.robot)?;
     let limits = verdict::load(&a.limits, &robot)?;
     let direction = Vector3::from(a.direction);
     let norm = direction.norm();
@@ -60,7 +60,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     let d = spec.path.direction;
     say!(
         "m16ib lift: {} kg, {} m along ({:.3}, {:.3}, {:.3}) from ({}, {}, {}) m in {} s, dt {} s, {} rates",
-        a.mass,
+        a.robot.mass,
         a.height,
         d.x,
         d.y,
@@ -72,13 +72,13 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         a.dt,
         a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
     );
-    if let Some(path) = &a.robot {
+    if let Some(path) = &a.robot.urdf {
         say!("robot '{}' from {}", robot.names().robot, path.display());
     }
     say_raw!("{summary}");
     let code = verdict::report(&a.limits, &limits, &traj);
-    if a.robot.is_none() && a.mass > RATED_PAYLOAD {
-        say!("warning: {} kg is above the M-16iB/20's rated payload of {RATED_PAYLOAD} kg", a.mass);
+    if a.robot.urdf.is_none() && a.robot.mass > RATED_PAYLOAD {
+        say!("warning: {} kg is above the M-16iB/20's rated payload of {RATED_PAYLOAD} kg", a.robot.mass);
     }
     let iters = traj.ik_iterations.iter().max().copied().unwrap_or(0);
     say!("IK: at most {iters} iterations per point");

@@ -63,6 +63,15 @@ impl Payload {
         Ok(Payload { mass: mass_kg, com, inertia })
     }
 
+    /// This payload with a point mass of `mass_kg` added at O_7 (one rigid body:
+    /// the combined centre of mass and inertia, by the parallel-axis theorem).
+    pub fn with_point_mass(&self, mass_kg: f64) -> Result<Self> {
+        let point = Payload::point(mass_kg)?;
+        let (mass, com, inertia) =
+            crate::urdf::lump(&[(self.mass, self.com, self.inertia), (point.mass, point.com, point.inertia)]);
+        Payload::new(mass, com, inertia)
+    }
+
     fn inertial(&self) -> Inertial {
         Inertial { mass: self.mass, rho: self.com, inertia: self.inertia }
     }

@@ -144,6 +144,46 @@ impl PyRobot {
         Ok(PyRobot { robot: Robot::m16ib_with_payload(payload), payload })
     }
 
+    /// Any six-joint serial arm from a URDF file.
+    ///
+    /// Args:
+    ///     path: the URDF file.
+    ///     base_link: the chain's first link; default the file's root link.
+    ///     tip_link: the chain's last link, whose frame is F_7; default the leaf
+    ///         behind the most joints (`tool0` on a tie).
+    ///     payload: a point mass (kg) at the tip link, added to what the file carries there.
+    ///
+    /// The chain from base to tip must hold exactly six revolute or continuous
+    /// joints; fixed joints in it are folded in, side branches carry their mass.
+    ///
+    /// Raises:
+    ///     ValueError: the file cannot be used (the message names the link or
+    ///         joint and what is wrong).
+    ///     OSError: the file cannot be read.
+    ///
+    /// A file without `<inertial>` data loads for `fk`, `jacobian` and `ik`;
+    /// `rnea`, `inverse_dynamics` and `lift` then raise ValueError naming the
+    /// links that lack it.
+    #[staticmethod]
+    #[pyo3(signature = (path, base_link = None, tip_link = None, payload = None))]
+    #[pyo3(text_signature = "(path, base_link=None, tip_link=None, payload=0.0)")]
+    fn from_urdf(
+        py: Python<'_>,
+        path: std::path::PathBuf,
+        base_link: Option<String>,
+        tip_link: Option<String>,
+        payload: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let mass = payload.map(|p| real(p, "payload")).transpose()?.unwrap_or(0.0);
+        let added = Payload::point(mass)
+            .map_err(|_| value_error("payload", format!("must be a finite mass ≥ 0 kg, got {mass}")))?;
+        let robot = py
+            .detach(|| Robot::from_urdf_file(&path, base_link.as_deref(), tip_link.as_deref(), added))
+            .map_err(core_error)?;
+        let payload = robot.payload();
+        Ok(PyRobot { robot, payload })
+    }
+
     /// `Robot(...)` is `Robot.m16ib(...)`.
     #[new]
     #[pyo3(signature = (payload = None, payload_com = None, payload_inertia = None))]
@@ -329,6 +369,7 @@ impl PyRobot {
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let robot = &self.robot;
+        robot.check_dynamics().map_err(core_error)?;
         if let (Some(a), Some(b), Some(c)) = (fast6(q), fast6(qd), fast6(qdd)) {
             let tau = robot.rnea(&finite6("q", a)?, &finite6("qd", b)?, &finite6("qdd", c)?);
             if !tau.iter().all(|x| x.is_finite()) {
@@ -386,6 +427,7 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<PyDynamics> {
+        self.robot.check_dynamics().map_err(core_error)?;
         let (q, qd, qdd) = (States::new(q, "q")?, States::new(qd, "qd")?, States::new(qdd, "qdd")?);
         same_shape("q", &q, "qd", &qd)?;
         same_shape("q", &q, "qdd", &qdd)?;

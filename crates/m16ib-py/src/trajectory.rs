@@ -17,6 +17,7 @@ use pyo3::types::PyDict;
 use crate::arrays::{matrix3, new_array, value_error, vector3, vector6};
 use crate::core_error;
 use crate::options::{ik_options, rate_method, real};
+use crate::robot::PyRobot;
 
 /// A sampled joint trajectory with its torques, as `lift` returns it (or its
 /// angles alone, as `read_trj` returns them).
@@ -226,6 +227,8 @@ pub fn read_trj(py: Python<'_>, path: PathBuf) -> PyResult<PyTrajectory> {
 ///     q0: (6,) IK start guess for the first sample (rad). Default REPORT_Q0.
 ///     rates: 'exact' (θ̇ = J⁻¹ẋ, θ̈ = J⁻¹(ẍ − J̇θ̇)), 'finite-difference' or
 ///         'finite-difference-filtered' (the Annex's). Default 'exact'.
+///     robot: the `Robot` to lift with (e.g. `Robot.from_urdf(...)`); `mass` is
+///         added at its flange. Default the built-in M-16iB.
 ///     **options: the IK options of `Robot.ik` (orientation_task, position_task,
 ///         step, null_space_gain, max_iterations, position_tolerance, orientation_tolerance).
 ///
@@ -237,9 +240,9 @@ pub fn read_trj(py: Python<'_>, path: PathBuf) -> PyResult<PyTrajectory> {
 ///         or an IK branch jump on the path.
 ///     IkError: a path point cannot be reached.
 #[pyfunction]
-#[pyo3(signature = (mass = None, height = None, time = None, dt = None, *, start = None, direction = None, orientation = None, q0 = None, rates = None, **options))]
+#[pyo3(signature = (mass = None, height = None, time = None, dt = None, *, start = None, direction = None, orientation = None, q0 = None, rates = None, robot = None, **options))]
 #[pyo3(
-    text_signature = "(mass=2.0, height=0.2, time=10.0, dt=0.04, *, start=(-0.2, 0.6, 0.38), direction=(0.0, 0.0, 1.0), orientation=None, q0=None, rates='exact', **options)"
+    text_signature = "(mass=2.0, height=0.2, time=10.0, dt=0.04, *, start=(-0.2, 0.6, 0.38), direction=(0.0, 0.0, 1.0), orientation=None, q0=None, rates='exact', robot=None, **options)"
 )]
 #[allow(clippy::too_many_arguments)]
 pub fn lift(
@@ -253,6 +256,7 @@ pub fn lift(
     orientation: Option<&Bound<'_, PyAny>>,
     q0: Option<&Bound<'_, PyAny>>,
     rates: Option<&Bound<'_, PyAny>>,
+    robot: Option<PyRef<'_, PyRobot>>,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyTrajectory> {
     let mut spec = LiftSpec::default();
@@ -287,7 +291,11 @@ pub fn lift(
         spec.rates = rate_method(r)?;
     }
     spec.ik = ik_options(options, "lift", &[])?;
-    let robot = Robot::m16ib_with_payload(Payload::point(mass).map_err(core_error)?);
+    let robot = match &robot {
+        None => Robot::m16ib_with_payload(Payload::point(mass).map_err(core_error)?),
+        // The payload the robot carries plus the point mass at O_7.
+        Some(r) => r.robot.with_payload(r.robot.payload().with_point_mass(mass).map_err(core_error)?),
+    };
     let traj = py.detach(|| m16ib_core::lift::lift(&robot, &spec)).map_err(core_error)?;
     PyTrajectory::new(py, Some(robot), traj)
 }

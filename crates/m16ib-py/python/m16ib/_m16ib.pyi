@@ -38,6 +38,14 @@ class Robot:
         payload_inertia: ArrayLike | None = None,
     ) -> None: ...
     @staticmethod
+    def from_urdf(
+        path: str | os.PathLike[str],
+        base_link: str | None = None,
+        tip_link: str | None = None,
+        payload: float = 0.0,
+    ) -> Robot:
+        """Any six-joint serial arm from a URDF (chain base_link → tip_link); payload: point mass (kg) added at the tip."""
+    @staticmethod
     def m16ib(
         payload: float = 2.0,
         payload_com: ArrayLike | None = None,
@@ -85,7 +93,7 @@ class Robot:
         orientation_task: Task = "full",
         position_task: Task = "full",
         step: float = 1.0,
-        null_space_gain: float = 1.0,
+        null_space_gain: float = 4.0,
         max_iterations: int = 100,
         position_tolerance: float = 1e-12,
         orientation_tolerance: float = 1e-12,
@@ -181,10 +189,11 @@ def lift(
     orientation: ArrayLike | None = None,
     q0: ArrayLike | None = None,
     rates: Rates = "exact",
+    robot: Robot | None = None,
     orientation_task: Task = "full",
     position_task: Task = "full",
     step: float = 1.0,
-    null_space_gain: float = 1.0,
+    null_space_gain: float = 4.0,
     max_iterations: int = 100,
     position_tolerance: float = 1e-12,
     orientation_tolerance: float = 1e-12,
