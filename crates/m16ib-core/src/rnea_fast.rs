@@ -463,20 +463,20 @@ impl DhDynamics {
         let sc: [(T, T); NJ] = std::array::from_fn(|i| (sin[i], cos[i]));
         let b = &self.bodies;
         let o0 = Out::base(V3::splat(&self.a_base));
-        let o1 = o0.next::<T1>(&b[0], sc[0], qd[0], qdd[0]);
-        let o2 = o1.next::<T2>(&b[1], sc[1], qd[1], qdd[1]);
-        let o3 = o2.next::<T3>(&b[2], sc[2], qd[2], qdd[2]);
-        let o4 = o3.next::<T4>(&b[3], sc[3], qd[3], qdd[3]);
-        let o5 = o4.next::<T5>(&b[4], sc[4], qd[4], qdd[4]);
-        let o6 = o5.next::<T6>(&b[5], sc[5], qd[5], qdd[5]);
+        let o1 = o0.next::<T1, true>(&b[0], sc[0], qd[0], qdd[0]);
+        let o2 = o1.next::<T2, false>(&b[1], sc[1], qd[1], qdd[1]);
+        let o3 = o2.next::<T3, false>(&b[2], sc[2], qd[2], qdd[2]);
+        let o4 = o3.next::<T4, false>(&b[3], sc[3], qd[3], qdd[3]);
+        let o5 = o4.next::<T5, false>(&b[4], sc[4], qd[4], qdd[4]);
+        let o6 = o5.next::<T6, false>(&b[5], sc[5], qd[5], qdd[5]);
         let mut tau = [T::splat(0.0); NJ];
         let z = V3::zero();
-        let (f, n) = o6.inward::<T6>(&b[5], sc[5], z, z, &mut tau[5]);
-        let (f, n) = o5.inward::<T5>(&b[4], sc[4], f, n, &mut tau[4]);
-        let (f, n) = o4.inward::<T4>(&b[3], sc[3], f, n, &mut tau[3]);
-        let (f, n) = o3.inward::<T3>(&b[2], sc[2], f, n, &mut tau[2]);
-        let (f, n) = o2.inward::<T2>(&b[1], sc[1], f, n, &mut tau[1]);
-        o1.inward::<T1>(&b[0], sc[0], f, n, &mut tau[0]);
+        let (f, n) = o6.inward::<T6, true>(&b[5], sc[5], z, z, &mut tau[5]);
+        let (f, n) = o5.inward::<T5, false>(&b[4], sc[4], f, n, &mut tau[4]);
+        let (f, n) = o4.inward::<T4, false>(&b[3], sc[3], f, n, &mut tau[3]);
+        let (f, n) = o3.inward::<T3, false>(&b[2], sc[2], f, n, &mut tau[2]);
+        let (f, n) = o2.inward::<T2, false>(&b[1], sc[1], f, n, &mut tau[1]);
+        o1.inward::<T1, false>(&b[0], sc[0], f, n, &mut tau[0]);
         tau
     }
 }
@@ -498,13 +498,19 @@ impl<T: Real> Out<T> {
     }
 
     /// The next body's state: eqs. (3)–(4) and the origin acceleration.
+    /// `FIRST`: the parent is the base, ω_0 = ω̇_0 = 0, so ω_1 = Rx(α_1)ᵀ θ̇_1 z
+    /// (Rz leaves z alone) and likewise ω̇_1.
     #[inline(always)]
-    fn next<const C: Code>(&self, b: &Body, sc: (T, T), qd: T, qdd: T) -> Self {
-        let (w_p, wd_p) = (self.w, self.wd);
-        let u = V3::new(w_p.x, w_p.y, w_p.z + qd);
-        let ud = V3::new(wd_p.x + qd * w_p.y, wd_p.y - qd * w_p.x, wd_p.z + qdd);
-        let w = q_t::<C, T>(sc, b.twist, u);
-        let wd = q_t::<C, T>(sc, b.twist, ud);
+    fn next<const C: Code, const FIRST: bool>(&self, b: &Body, sc: (T, T), qd: T, qdd: T) -> Self {
+        let (w, wd) = if FIRST {
+            let o = T::splat(0.0);
+            (rx_t::<C, T>(b.twist, V3::new(o, o, qd)), rx_t::<C, T>(b.twist, V3::new(o, o, qdd)))
+        } else {
+            let (w_p, wd_p) = (self.w, self.wd);
+            let u = V3::new(w_p.x, w_p.y, w_p.z + qd);
+            let ud = V3::new(wd_p.x + qd * w_p.y, wd_p.y - qd * w_p.x, wd_p.z + qdd);
+            (q_t::<C, T>(sc, b.twist, u), q_t::<C, T>(sc, b.twist, ud))
+        };
         let a = q_t::<C, T>(sc, b.twist, self.a_next);
         let mut a_next = a;
         if r_mask(C) != 0 {
@@ -516,17 +522,29 @@ impl<T: Real> Out<T> {
 
     /// Force and moment on this body from its parent, given its child's
     /// (F_{i+1}, σ_{i+1} in this body's frame); returns them in the parent's frame.
+    /// `LAST`: the body has no child (F_{i+1} = σ_{i+1} = 0).
     #[inline(always)]
-    fn inward<const C: Code>(&self, b: &Body, sc: (T, T), f_c: V3<T>, n_c: V3<T>, tau: &mut T) -> (V3<T>, V3<T>) {
+    fn inward<const C: Code, const LAST: bool>(
+        &self,
+        b: &Body,
+        sc: (T, T),
+        f_c: V3<T>,
+        n_c: V3<T>,
+        tau: &mut T,
+    ) -> (V3<T>, V3<T>) {
         let (w, wd, a) = (self.w, self.wd, self.a);
-        let mut f = a.scale(T::splat(b.mass)) + f_c;
-        let mut n = b.i_o_mul::<C, T>(wd) + w.cross(b.i_o_mul::<C, T>(w)) + n_c;
+        let mut f = a.scale(T::splat(b.mass));
+        let mut n = b.i_o_mul::<C, T>(wd) + w.cross(b.i_o_mul::<C, T>(w));
+        if !LAST {
+            f += f_c;
+            n += n_c;
+        }
         if m_rho_mask(C) != 0 {
             let m_rho = V3::splat(&b.m_rho);
             f += cross_m(m_rho_mask(C), wd, m_rho) + w.cross(cross_m(m_rho_mask(C), w, m_rho));
             n -= cross_m(m_rho_mask(C), a, m_rho); // mρ × a
         }
-        if r_mask(C) != 0 {
+        if r_mask(C) != 0 && !LAST {
             n -= cross_m(r_mask(C), f_c, V3::splat(&b.r)); // r × F_{i+1}
         }
         // τ_i = z_i · Q_i σ = (Rx(α) σ)_z.

@@ -24,7 +24,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 /// sin and cos of six angles at once; the branch-free kernel vectorises.
-#[inline]
+#[inline(always)]
 pub fn sin_cos6(x: &[f64; 6]) -> ([f64; 6], [f64; 6]) {
     let (mut s, mut c) = ([0.0; 6], [0.0; 6]);
     for i in 0..6 {
@@ -51,25 +51,34 @@ pub fn kernel(x: f64) -> (f64, f64) {
     let k = shifted - MAGIC;
     let r = ((x - k * P1) - k * P2) - k * P3;
     let r2 = r * r;
-    // Taylor coefficients (−1)ⁿ/(2n+1)! and (−1)ⁿ/(2n)!, Horner from the top.
-    let s = r + r
-        * r2
-        * (-1.0 / 6.0
-            + r2 * (1.0 / 120.0
-                + r2 * (-1.0 / 5040.0
-                    + r2 * (1.0 / 362_880.0
-                        + r2 * (-1.0 / 39_916_800.0
-                            + r2 * (1.0 / 6_227_020_800.0
-                                + r2 * (-1.0 / 1_307_674_368_000.0 + r2 * (1.0 / 355_687_428_096_000.0))))))));
-    let c = 1.0
-        + r2 * (-0.5
-            + r2 * (1.0 / 24.0
-                + r2 * (-1.0 / 720.0
-                    + r2 * (1.0 / 40_320.0
-                        + r2 * (-1.0 / 3_628_800.0
-                            + r2 * (1.0 / 479_001_600.0
-                                + r2 * (-1.0 / 87_178_291_200.0
-                                    + r2 * (1.0 / 20_922_789_888_000.0 + r2 * (-1.0 / 6_402_373_705_728_000.0)))))))));
+    // Taylor coefficients (−1)ⁿ/(2n+1)! and (−1)ⁿ/(2n)!, summed by Estrin's
+    // scheme in r², r⁴, r⁸ (a shorter chain of dependent operations than Horner's).
+    let (r4, r8) = (r2 * r2, r2 * r2 * (r2 * r2));
+    const S: [f64; 8] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+        -1.0 / 1_307_674_368_000.0,
+        1.0 / 355_687_428_096_000.0,
+    ];
+    const C: [f64; 9] = [
+        -0.5,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+        1.0 / 20_922_789_888_000.0,
+        -1.0 / 6_402_373_705_728_000.0,
+    ];
+    let p = (S[0] + S[1] * r2) + r4 * (S[2] + S[3] * r2) + r8 * ((S[4] + S[5] * r2) + r4 * (S[6] + S[7] * r2));
+    let s = r + r * r2 * p;
+    let q = (C[0] + C[1] * r2) + r4 * (C[2] + C[3] * r2) + r8 * ((C[4] + C[5] * r2) + r4 * (C[6] + C[7] * r2) + r8 * C[8]);
+    let c = 1.0 + r2 * q;
     // Quadrant n mod 4 with bit masks: swap for odd n, flip the sign of sin
     // for n ∈ {2, 3} and of cos for n ∈ {1, 2}.
     let swap = 0u64.wrapping_sub(n & 1);
