@@ -77,7 +77,8 @@ pub fn kernel(x: f64) -> (f64, f64) {
     ];
     let p = (S[0] + S[1] * r2) + r4 * (S[2] + S[3] * r2) + r8 * ((S[4] + S[5] * r2) + r4 * (S[6] + S[7] * r2));
     let s = r + r * r2 * p;
-    let q = (C[0] + C[1] * r2) + r4 * (C[2] + C[3] * r2) + r8 * ((C[4] + C[5] * r2) + r4 * (C[6] + C[7] * r2) + r8 * C[8]);
+    let q =
+        (C[0] + C[1] * r2) + r4 * (C[2] + C[3] * r2) + r8 * ((C[4] + C[5] * r2) + r4 * (C[6] + C[7] * r2) + r8 * C[8]);
     let c = 1.0 + r2 * q;
     // Quadrant n mod 4 with bit masks: swap for odd n, flip the sign of sin
     // for n ∈ {2, 3} and of cos for n ∈ {1, 2}.
