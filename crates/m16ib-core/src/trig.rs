@@ -1,11 +1,13 @@
-//! sin and cos of one angle together, in about a third of the time of two
-//! libm calls, for the hot loops (RNEA, FK, IK).
+//! sin and cos of an angle together, without branches, so that the six
+//! joints' (or several states') angles are computed side by side in SIMD
+//! registers in the hot loops (RNEA, FK).
 //!
-//! Cody–Waite reduction r = x − k·π/2 with π/2 split in three parts (the
-//! first two have 33 significant bits, so k·P1 and k·P2 are exact for
-//! |k| < 2²⁰), then the Taylor series of sin and cos on |r| ≤ π/4 to degree
-//! 17 and 18 (truncation below 1e-19) and the quadrant of k. The result is
-//! within a few ulp of `f64::sin_cos`; |x| ≥ 1e5 and non-finite x fall back to it.
+//! Cody–Waite reduction r = (x − k·P1) − k·P23 with k = round(2x/π), P1 the
+//! first 33 bits of π/2 (k·P1 is exact for |k| < 2²⁰) and P23 the rest, then
+//! the Taylor series of sin and cos on |r| ≤ π/4 to degree 17 and 18
+//! (truncation below 1e-19) by Estrin's scheme, and the quadrant of k. The
+//! result is within a few ulp of `f64::sin_cos` (tested to 4e-16); |x| ≥ 1e5
+//! and non-finite x fall back to it.
 
 use std::f64::consts::FRAC_2_PI;
 
@@ -13,6 +15,8 @@ const P1: f64 = 1.570_796_326_734_125_6; // π/2, first 33 bits
 const P2: f64 = 6.077_100_506_303_966e-11; // next 33 bits
 const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5·2⁵²
 const P3: f64 = 2.022_266_248_795_950_6e-21; // the rest
+/// P2 + P3 in one double: for |k| < 2¹⁷ (|x| < 1e5) k·P23 is off by under 1e-21.
+const P23: f64 = P2 + P3;
 
 /// (sin x, cos x).
 #[inline]
@@ -49,7 +53,7 @@ pub fn kernel(x: f64) -> (f64, f64) {
     let shifted = x * FRAC_2_PI + MAGIC;
     let n = shifted.to_bits();
     let k = shifted - MAGIC;
-    let r = ((x - k * P1) - k * P2) - k * P3;
+    let r = (x - k * P1) - k * P23;
     let r2 = r * r;
     // Taylor coefficients (−1)ⁿ/(2n+1)! and (−1)ⁿ/(2n)!, summed by Estrin's
     // scheme in r², r⁴, r⁸ (a shorter chain of dependent operations than Horner's).
