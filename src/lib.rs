@@ -81,6 +81,20 @@ pub fn lagrange_torque(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: 
     mass_matrix(robot, q) * qdd + coriolis_torque(robot, q, qd, 1e-5) + gravity_torque(robot, q)
 }
 
+/// The M-16iB's DH rows with other twists (0.3, −1.1, 2.0, 0, 0.7, −0.2 rad)
+/// and its links with link 5's centre of mass off its axis: a DH robot with
+/// none of the structure the fast paths specialise for.
+pub fn skewed_dh_parts() -> ([m16ib_core::dh::DhRow; NJ], [m16ib_core::Inertial; NJ]) {
+    let base = Robot::m16ib(0.0);
+    let mut dh = *base.dh().expect("the built-in model is a DH chain");
+    for (row, alpha) in dh.iter_mut().zip([0.3, -1.1, 2.0, 0.0, 0.7, -0.2]) {
+        row.alpha = alpha;
+    }
+    let mut links: [m16ib_core::Inertial; NJ] = std::array::from_fn(|i| base.members()[i]);
+    links[4].rho = Vector3::new(0.01, 0.02, -0.03);
+    (dh, links)
+}
+
 /// A small deterministic generator (SplitMix64) for reproducible test states.
 pub struct Rng(pub u64);
 

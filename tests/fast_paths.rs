@@ -1,6 +1,6 @@
 //! The fast paths equal the plain implementations (the test oracles) to 1e-12 relative.
 
-use m16ib_checks::Rng;
+use m16ib_checks::{skewed_dh_parts, Rng};
 use m16ib_core::rnea::rnea;
 use m16ib_core::rnea_fast::DhDynamics;
 use m16ib_core::{Payload, Robot};
@@ -19,12 +19,7 @@ fn robots() -> Vec<Robot> {
     .unwrap();
     // Other twists and a link 5 with mass off its axis exercise the general code.
     let base = Robot::m16ib(2.0);
-    let mut dh = *base.dh().unwrap();
-    for (row, alpha) in dh.iter_mut().zip([0.3, -1.1, 2.0, 0.0, 0.7, -0.2]) {
-        row.alpha = alpha;
-    }
-    let mut links: [m16ib_core::Inertial; 6] = std::array::from_fn(|i| base.members()[i]);
-    links[4].rho = Vector3::new(0.01, 0.02, -0.03);
+    let (dh, links) = skewed_dh_parts();
     let skew = Robot::from_dh(dh, base.limits(), links, base.payload(), base.gravity()).unwrap();
     let offset = Robot::from_dh(*base.dh().unwrap(), base.limits(), links, payload, base.gravity()).unwrap();
     assert!(Robot::m16ib(2.0).with_payload(payload).rnea_is_specialised());

@@ -5,7 +5,7 @@
 //! itself and never lumps links.
 
 use m16ib_checks::urdf_reference::UrdfReference;
-use m16ib_checks::{lagrange_torque, shared_testdata, Rng};
+use m16ib_checks::{lagrange_torque, shared_testdata, skewed_dh_parts, Rng};
 use m16ib_core::ik::{pose_error, IkOptions};
 use m16ib_core::urdf_export::to_urdf_string;
 use m16ib_core::{fk, Error, Payload, Robot};
@@ -30,12 +30,7 @@ fn dh_robots() -> Vec<Robot> {
     )
     .unwrap();
     let base = Robot::m16ib(2.0);
-    let mut dh = *base.dh().unwrap();
-    for (row, alpha) in dh.iter_mut().zip([0.3, -1.1, 2.0, 0.0, 0.7, -0.2]) {
-        row.alpha = alpha;
-    }
-    let mut links: [m16ib_core::Inertial; 6] = std::array::from_fn(|i| base.members()[i]);
-    links[4].rho = Vector3::new(0.01, 0.02, -0.03);
+    let (dh, mut links) = skewed_dh_parts();
     links[2].inertia = Matrix3::new(1.1, 0.05, -0.02, 0.05, 1.0, 0.03, -0.02, 0.03, 0.9);
     let skew = Robot::from_dh(dh, base.limits(), links, payload, base.gravity()).unwrap();
     vec![base, Robot::m16ib_with_payload(payload), skew]

@@ -46,7 +46,6 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         q0: Vector6::from(a.q0.unwrap_or(REPORT_Q0)),
         ..LiftSpec::default()
     };
-    spec.path.validate()?;
     let traj = lift(&robot, &spec)?;
     let computed = started.elapsed();
 

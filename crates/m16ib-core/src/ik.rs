@@ -190,9 +190,21 @@ pub fn check_pose(target: &Pose) -> Result<()> {
 pub fn ik(robot: &Robot, target: &Pose, q0: &Vector6<f64>, opts: &IkOptions) -> Result<IkSolution> {
     opts.validate()?;
     check_pose(target)?;
+    check_q0(q0)?;
+    solve(robot, target, q0, opts)
+}
+
+/// Checks that the start guess is finite.
+pub(crate) fn check_q0(q0: &Vector6<f64>) -> Result<()> {
     if !q0.iter().all(|x| x.is_finite()) {
         return Err(Error::invalid("q0", format!("{:?}", q0.as_slice()), "must be finite"));
     }
+    Ok(())
+}
+
+/// The reach loop of [`ik`] on inputs already checked (the hot loop of `lift`,
+/// which checks its options, path and start guess once).
+pub(crate) fn solve(robot: &Robot, target: &Pose, q0: &Vector6<f64>, opts: &IkOptions) -> Result<IkSolution> {
     let q_mid = Vector6::from(robot.q_mid());
     let w = Vector6::from_fn(|i, _| 1.0 / (robot.q_max[i] - robot.q_min[i]).powi(2));
 

@@ -6,7 +6,7 @@
 use nalgebra::Vector6;
 
 use crate::error::{Error, Result};
-use crate::ik::{ik, IkOptions};
+use crate::ik::{solve, IkOptions};
 use crate::path::LinePath;
 use crate::rates::{exact_rates, finite_difference_rates, RateMethod};
 use crate::rnea::inverse_dynamics;
@@ -62,6 +62,7 @@ pub fn lift(robot: &Robot, spec: &LiftSpec) -> Result<Trajectory> {
     let path = &spec.path;
     path.validate()?;
     spec.ik.validate()?;
+    crate::ik::check_q0(&spec.q0)?;
     let n = path.len();
     let at = |k: usize, e: Error| Error::PathPoint { index: k, count: n, t: path.time(k), source: Box::new(e) };
 
@@ -76,7 +77,7 @@ pub fn lift(robot: &Robot, spec: &LiftSpec) -> Result<Trajectory> {
     let mut guess = spec.q0;
     for k in 0..n {
         let s = path.sample(path.time(k));
-        let sol = ik(robot, &s.pose, &guess, &spec.ik).map_err(|e| at(k, e))?;
+        let sol = solve(robot, &s.pose, &guess, &spec.ik).map_err(|e| at(k, e))?;
         let q = sol.q;
         guess = q;
         if exact {

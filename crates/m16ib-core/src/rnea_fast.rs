@@ -28,7 +28,7 @@ use std::f64::consts::FRAC_PI_2;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
 use crate::kinematics::Kinematics;
-use crate::robot::{Robot, NJ};
+use crate::robot::{Inertial, Robot, NJ, NM};
 use crate::trig;
 
 /// The scalar arithmetic of the recursion.
@@ -372,12 +372,6 @@ pub struct DhDynamics {
 }
 
 impl DhDynamics {
-    /// An all-zero value, replaced as soon as the robot it belongs to is assembled.
-    pub(crate) fn placeholder() -> DhDynamics {
-        let body = Body { twist: Twist::Zero, r: [0.0; 3], mass: 0.0, m_rho: [0.0; 3], i_o: [[0.0; 3]; 3], code: ANY };
-        DhDynamics { bodies: [body; NJ], a_base: [0.0; 3], specialised: false }
-    }
-
     /// True when the recursion runs the code specialised for the M-16iB's links 1–5.
     pub fn is_specialised(&self) -> bool {
         self.specialised
@@ -385,8 +379,13 @@ impl DhDynamics {
 
     /// Folds `robot`'s constants (the payload into link 6).
     pub fn new(robot: &Robot) -> DhDynamics {
+        Self::from_parts(&robot.kin, &robot.members, &robot.gravity)
+    }
+
+    /// The same from a robot's parts (for assembling a [`Robot`]).
+    pub(crate) fn from_parts(kin: &Kinematics, members: &[Inertial; NM], gravity: &Vector3<f64>) -> DhDynamics {
         let bodies: [Body; NJ] = std::array::from_fn(|i| {
-            let (twist, r) = match &robot.kin {
+            let (twist, r) = match kin {
                 Kinematics::Dh(dh) => {
                     let twist = Twist::new(dh[i].alpha);
                     // r = Rx(α)ᵀ (a, 0, b)
@@ -397,13 +396,13 @@ impl DhDynamics {
                     (twist, placements[i].rotation.matrix().tr_mul(&placements[i].translation.vector))
                 }
             };
-            let link = robot.members[i];
+            let link = members[i];
             let mut mass = link.mass;
             let mut m_rho = link.mass * link.rho;
             let mut i_o = shifted(&link.inertia, link.mass, &link.rho);
             if i == NJ - 1 {
                 // Member 7 sits at O_7 = O_6 + r_6 with Q_7 = 1.
-                let p = robot.members[NJ];
+                let p = members[NJ];
                 let d = r + p.rho;
                 mass += p.mass;
                 m_rho += p.mass * d;
@@ -421,7 +420,7 @@ impl DhDynamics {
             Body { twist, r, mass, m_rho, i_o: std::array::from_fn(|r| std::array::from_fn(|c| i_o[(r, c)])), code }
         });
         let specialised = bodies[..5].iter().map(|b| b.code).eq(M16IB_CODES);
-        let a_base = robot.kin.base().rotation.matrix().tr_mul(&-robot.gravity);
+        let a_base = kin.base().rotation.matrix().tr_mul(&-gravity);
         DhDynamics { bodies, a_base: a_base.into(), specialised }
     }
 

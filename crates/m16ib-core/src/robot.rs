@@ -213,7 +213,8 @@ impl Robot {
     }
 
     fn assemble(kin: Kinematics, limits: JointLimits, members: [Inertial; NM], gravity: Vector3<f64>) -> Robot {
-        let mut robot = Robot {
+        let fast = DhDynamics::from_parts(&kin, &members, &gravity);
+        Robot {
             kin,
             q_min: limits.q_min,
             q_max: limits.q_max,
@@ -223,10 +224,8 @@ impl Robot {
             names: Names::default(),
             continuous: [false; NJ],
             lacking_inertia: Vec::new(),
-            fast: DhDynamics::placeholder(),
-        };
-        robot.fast = DhDynamics::new(&robot);
-        robot
+            fast,
+        }
     }
 
     /// Checks the limits, links, payload and gravity of [`Robot::from_dh`] and [`Robot::from_chain`].

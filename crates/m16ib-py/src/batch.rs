@@ -82,24 +82,16 @@ pub fn put(out: &mut [f64], values: &[f64], k: usize, name: &'static str) -> Res
 }
 
 /// The first row holding a NaN or an infinity in any of `inputs` (row-major
-/// (N, 6) slices of equal length), named after the first input at fault; in
-/// parallel for large N.
+/// (N, 6) slices of equal length), named after the first input at fault.
 pub fn first_bad_row(inputs: &[(&'static str, &[f64])]) -> Result<(), BadRow> {
-    let finite = |x: &[f64], k: usize| x[6 * k..6 * k + 6].iter().all(|v| v.is_finite());
-    let n = inputs.first().map_or(0, |(_, x)| x.len() / 6);
-    let bad = |k: usize| inputs.iter().any(|(_, x)| !finite(x, k));
-    let row = if n >= PARALLEL_MIN {
-        (0..n).into_par_iter().with_min_len(CHUNK).find_first(|&k| bad(k))
-    } else {
-        (0..n).find(|&k| bad(k))
-    };
-    match row.and_then(|k| inputs.iter().find(|(_, x)| !finite(x, k)).map(|(name, _)| (k, *name))) {
+    // `min_by_key` keeps the first of equal rows: the first input at fault.
+    match inputs.iter().filter_map(|&(name, x)| first_non_finite_row(x).map(|k| (k, name))).min_by_key(|&(k, _)| k) {
         Some((k, name)) => Err(BadRow::input(k, name)),
         None => Ok(()),
     }
 }
 
-/// The first row of a row-major (N, 6) slice that is not finite.
+/// The first row of a row-major (N, 6) slice that is not finite; in parallel for large N.
 pub fn first_non_finite_row(x: &[f64]) -> Option<usize> {
     let n = x.len() / 6;
     let bad = |k: usize| !x[6 * k..6 * k + 6].iter().all(|v| v.is_finite());

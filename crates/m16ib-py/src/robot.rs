@@ -359,7 +359,7 @@ impl PyRobot {
     ///     τ (N·m), the torques the motors apply, positive about each joint's z
     ///     axis: (6,) for one state, (N, 6) for N states. A batch is computed in
     ///     Rust with the GIL released, several states per SIMD instruction and
-    ///     split across cores for N ≥ 4096; row k equals `rnea(q[k], qd[k], qdd[k])`
+    ///     split across cores for N ≥ 8192; row k equals `rnea(q[k], qd[k], qdd[k])`
     ///     bit for bit.
     fn rnea<'py>(
         &self,
