@@ -71,6 +71,12 @@ pub fn wrap(theta: f64) -> f64 {
     if theta > -PI && theta <= PI {
         return theta;
     }
+    // One turn off (the IK's θ + π and 2φ − θ): θ ∓ 2π is exact there (Sterbenz),
+    // so the one bound checked is the only one that can fail; further off, the general rule.
+    let one = if theta > PI { theta - TAU } else { theta + TAU };
+    if one > -PI && one <= PI {
+        return one;
+    }
     theta - TAU * ((theta - PI) / TAU).ceil()
 }
 
@@ -140,5 +146,28 @@ impl std::str::FromStr for ConfigurationSpec {
             _ => return Err(bad("needs no turn numbers or three (J1, J4, J6), as in \"N U T, 0, 0, 0\"")),
         };
         Ok(ConfigurationSpec { flip, up, top, turns })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{turn, wrap};
+    use std::f64::consts::{PI, TAU};
+
+    /// wrap lands in (−π, π] a whole number of turns from θ, by its one-turn
+    /// shortcut and by the general rule, at the bounds and between them.
+    #[test]
+    fn wrap_lands_in_the_half_open_turn() {
+        let mut cases = vec![PI, -PI, 3.0 * PI, -3.0 * PI, TAU, -TAU, 0.0, -0.0, 1e-300, 5.0 * PI, -7.0 * PI];
+        cases.extend([PI, -PI, 3.0 * PI, -3.0 * PI].map(|b: f64| f64::from_bits(b.to_bits() + 1)));
+        cases.extend([PI, -PI, 3.0 * PI, -3.0 * PI].map(|b: f64| f64::from_bits(b.to_bits() - 1)));
+        cases.extend((0..20_000).map(|k| -40.0 + 0.004_003 * k as f64));
+        for theta in cases {
+            let w = wrap(theta);
+            assert!(w > -PI && w <= PI, "wrap({theta:e}) = {w:e}");
+            let turns = (theta - w) / TAU;
+            assert!((turns - turns.round()).abs() < 1e-12, "wrap({theta:e}) = {w:e}");
+            assert_eq!(turns.round() as i32, turn(theta), "turn({theta:e})");
+        }
     }
 }

@@ -34,7 +34,7 @@
 //!
 //! A wrist centre out of reach gives [`Error::OutOfReach`] with the distance.
 
-use nalgebra::{Matrix3, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 use std::f64::consts::{PI, TAU};
 
 use crate::configuration::{turn, wrap, Configuration};
@@ -43,6 +43,7 @@ use crate::error::{Error, Result};
 use crate::opw::{OpwGeometry, Planar};
 use crate::pose::{check_pose, Pose};
 use crate::robot::Robot;
+use crate::trig::atan2;
 
 /// Where a solution counts as singular and its free angles are chosen (m for
 /// distances, else the sine of an angle).
@@ -169,13 +170,6 @@ fn check_reference(q_ref: &Vector6<f64>) -> Result<()> {
     Ok(())
 }
 
-/// R(u, θ) from (cos θ, sin θ), u unit (Rodrigues).
-#[inline]
-fn rotation(u: &Vector3<f64>, c: f64, s: f64) -> Matrix3<f64> {
-    let k = Matrix3::new(0.0, -u.z, u.y, u.z, 0.0, -u.x, -u.y, u.x, 0.0);
-    Matrix3::identity() * c + k * s + u * u.transpose() * (1.0 - c)
-}
-
 /// R(u, θ) v from (cos θ, sin θ).
 #[inline]
 fn rotate(u: &Vector3<f64>, c: f64, s: f64, v: &Vector3<f64>) -> Vector3<f64> {
@@ -257,7 +251,7 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
     let mut na = 0;
     for &(fc, co1, s1, shoulder) in &branches[..n1] {
         let p = [fc - g.o2[0], h - g.o2[1]];
-        let d = p[0].hypot(p[1]);
+        let d = (p[0] * p[0] + p[1] * p[1]).sqrt();
         if d > k + c2 + REACH_TOLERANCE {
             miss(d - (k + c2), "beyond the arm's reach");
             continue;
@@ -271,7 +265,7 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
         let elbow = sin_g <= SINGULARITY_TOLERANCE;
         let top = fc * g.forward >= 0.0;
         // ∠(v, R(θ_3) v) = ∠(v, w) ± γ.
-        let (theta1, gamma) = (s1.atan2(co1), sin_g.atan2(cos_g));
+        let (theta1, gamma) = (atan2(s1, co1), atan2(sin_g, cos_g));
         for s in [1.0, -1.0] {
             let sg = s * sin_g;
             let t = [(cos_g * w[0] - sg * w[1]) * (k / c2), (sg * w[0] + cos_g * w[1]) * (k / c2)];
@@ -280,7 +274,7 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
             let (c2d, s2d) = (dot2(a, p), cross2(a, p));
             let dd = d * d;
             let (co2, s2) = if dd > 0.0 { (c2d / dd, s2d / dd) } else { (1.0, 0.0) };
-            let theta2 = s2.atan2(co2);
+            let theta2 = atan2(s2, co2);
             let theta3 = g.sigma3 * wrap(g.v_to_w + s * gamma);
             // The elbow (axis 3) relative to axis 2 after θ_2: R(θ_2)(−w).
             let e = [-(co2 * w[0] - s2 * w[1]), -(s2 * w[0] + co2 * w[1])];
@@ -312,17 +306,19 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
     }
 
     // Step 5: the wrist.
-    let q7_0t = g.tool_rotation.transpose();
+    // W u_6 and W u_5 alone are needed: Q_7 Q_7(0)ᵀ u once, then turned back by
+    // R_123ᵀ = R(u_2, −(θ_2 + σ_3 θ_3)) R(u_1, −θ_1) for each arm (no 3×3 products).
+    let t = q7 * g.tool_rotation.transpose();
+    let (t6, t5) = (t * u6, t * u5);
     let u56 = u5.cross(&u6);
     let u65 = -u56;
     let (sphi, cphi) = g.phi.sin_cos();
     let mut out = Vec::with_capacity(2 * na);
     for arm in arms.iter().flatten() {
-        let r123 = rotation(&u1, arm.r1.0, arm.r1.1) * rotation(&u2, arm.r23.0, arm.r23.1);
-        let wm = r123.transpose() * q7 * q7_0t;
-        let w6 = wm * u6;
+        let back = |v: &Vector3<f64>| rotate(&u2, arm.r23.0, -arm.r23.1, &rotate(&u1, arm.r1.0, -arm.r1.1, v));
+        let (w6, w5) = (back(&t6), back(&t5));
         let (cd, sd) = (u4.dot(&w6), u4.cross(&w6).norm());
-        let delta = sd.atan2(cd);
+        let delta = atan2(sd, cd);
         let wrist_singular = sd <= SINGULARITY_TOLERANCE;
         // θ_5 = φ + δ, its cos and sin by the angle sum.
         let (c5, s5) = (cphi * cd - sphi * sd, sphi * cd + cphi * sd);
@@ -337,10 +333,10 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
             let (vp, wp) = (v5 - u4 * u4.dot(&v5), w6 - u4 * cd);
             let (y, x) = (u4.dot(&vp.cross(&wp)), vp.dot(&wp));
             let r = (x * x + y * y).sqrt();
-            (y.atan2(x), y / r, x / r)
+            (atan2(y, x), y / r, x / r)
         };
-        let m = rotate(&u5, c5, -s5, &rotate(&u4, c4, -s4, &(wm * u5)));
-        let q6 = u65.dot(&m).atan2(u5.dot(&m));
+        let m = rotate(&u5, c5, -s5, &rotate(&u4, c4, -s4, &w5));
+        let q6 = atan2(u65.dot(&m), u5.dot(&m));
         let singular = if wrist_singular { Some(Singularity::Wrist) } else { arm.singular };
         let [q1, q2, q3] = arm.q;
         out.push(finish(robot, g, [q1, q2, q3, q4, q5, q6], arm, singular));
@@ -354,14 +350,17 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
 /// Wraps and shifts the angles, checks the ranges and names the configuration.
 fn finish(robot: &Robot, g: &OpwGeometry, q: [f64; NJ], arm: &Arm, singular: Option<Singularity>) -> ClosedSolution {
     let (lo, hi) = (robot.q_min(), robot.q_max());
+    let mut q = q.map(wrap);
     let mut out_of_range = None;
-    let q = Vector6::from_fn(|i, _| {
-        let x = wrap(q[i]);
-        shift_into(x, lo[i], hi[i]).unwrap_or_else(|| {
-            out_of_range = out_of_range.or(Some(i + 1));
-            x
-        })
-    });
+    for i in 0..NJ {
+        if !(lo[i] <= q[i] && q[i] <= hi[i]) {
+            match shift_into(q[i], lo[i], hi[i]) {
+                Some(x) => q[i] = x,
+                None => out_of_range = out_of_range.or(Some(i + 1)),
+            }
+        }
+    }
+    let q = Vector6::from(q);
     // J5 = 0 at a wrist singularity (N), whatever its rounding.
     let j5 = g.j5_sign * wrap(q[4] - g.q5_straight);
     let flip = j5 < 0.0 && singular != Some(Singularity::Wrist);

@@ -1,6 +1,7 @@
 //! sin and cos of an angle together, without branches, so that the six
 //! joints' (or several states') angles are computed side by side in SIMD
-//! registers in the hot loops (RNEA, FK).
+//! registers in the hot loops (RNEA, FK); and atan2 without a library call,
+//! which the closed-form IK inlines (about twenty per pose).
 //!
 //! Cody–Waite reduction r = (x − k·P1) − k·P23 with k = round(2x/π), P1 the
 //! first 33 bits of π/2 (k·P1 is exact for |k| < 2²⁰) and P23 the rest, then
@@ -95,6 +96,59 @@ pub fn kernel(x: f64) -> (f64, f64) {
     (f64::from_bits(a ^ sign_s), f64::from_bits(b ^ sign_c))
 }
 
+/// tan(π/8): above it, atan(t) = π/4 + atan((t − 1)/(t + 1)).
+const TAN_PI_8: f64 = 0.414_213_562_373_095_03;
+/// π/4, π/2 and π, each as the nearest double and the rest.
+const PI_4: (f64, f64) = (std::f64::consts::FRAC_PI_4, 3.061_616_997_868_383e-17);
+const PI_2: (f64, f64) = (std::f64::consts::FRAC_PI_2, 6.123_233_995_736_766e-17);
+const PI: (f64, f64) = (std::f64::consts::PI, 1.224_646_799_147_353_2e-16);
+
+/// atan2(y, x) in (−π, π], within 2 ulp of `f64::atan2` (tested), without a
+/// library call or a data-dependent branch for finite arguments.
+///
+/// With a = min(|x|, |y|) and b = max(|x|, |y|): t = a/b ∈ [0, 1]; above
+/// tan(π/8), atan t = π/4 + atan z with z = (a − b)/(a + b), so |z| ≤ tan(π/8)
+/// and one division serves both cases. atan z = z + z·w·Q(w), w = z², where
+/// 1 + w·Q(w) is the degree-10 interpolant of atan(√w)/√w at the Chebyshev
+/// nodes of [0, tan²(π/8)] (coefficients computed in 60-digit arithmetic,
+/// largest relative error 3.5e-17), summed by Estrin's scheme. Then π/2 − r
+/// when |y| > |x|, π − r when x < 0, and the sign of y. Both zero, a
+/// non-finite or a huge (≥ 1e300) argument: `f64::atan2`'s conventions.
+#[inline(always)]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    if !(ax < 1e300 && ay < 1e300) || (ax == 0.0 && ay == 0.0) {
+        return y.atan2(x);
+    }
+    let (a, b) = (ax.min(ay), ax.max(ay));
+    let reduced = a > TAN_PI_8 * b;
+    let z = if reduced { a - b } else { a } / if reduced { a + b } else { b };
+    const Q: [f64; 10] = [
+        -0.3333333333332844,
+        0.1999999999885511,
+        -0.14285714180976467,
+        0.11111106180455944,
+        -0.09090773074808414,
+        0.07689953496306857,
+        -0.06640233930429408,
+        0.056883492268090106,
+        -0.04348052215716462,
+        0.021135373157693246,
+    ];
+    let w = z * z;
+    let (w2, w4) = (w * w, w * w * (w * w));
+    let q = (Q[0] + Q[1] * w)
+        + w2 * (Q[2] + Q[3] * w)
+        + w4 * ((Q[4] + Q[5] * w) + w2 * (Q[6] + Q[7] * w) + w4 * (Q[8] + Q[9] * w));
+    let p = z + z * (w * q);
+    // r = atan(a/b) ∈ [0, π/4].
+    let (k, k_lo) = if reduced { PI_4 } else { (0.0, 0.0) };
+    let r = k + (p + k_lo);
+    let r = if ay > ax { (PI_2.0 - r) + PI_2.1 } else { r };
+    let r = if x < 0.0 { (PI.0 - r) + PI.1 } else { r };
+    r.copysign(y)
+}
+
 #[cfg(test)]
 mod tests {
     use super::sin_cos;
@@ -126,5 +180,37 @@ mod tests {
         for i in 0..6 {
             assert_eq!((s6[i], c6[i]), sin_cos(y[i]));
         }
+    }
+    #[test]
+    fn atan2_agrees_with_libm_to_2_ulp() {
+        use super::atan2;
+        let ulp = |v: f64| f64::from_bits(v.abs().to_bits() + 1) - v.abs();
+        let mut worst = 0.0_f64;
+        // A deterministic scan of every direction and many magnitudes (a small LCG).
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2_000_000 {
+            let (u, v, e) = (next(), next(), next());
+            let (x, y) = ((2.0 * u - 1.0) * 10f64.powf(8.0 * e - 4.0), (2.0 * v - 1.0) * 10f64.powf(8.0 * e - 4.0));
+            let (ours, theirs) = (atan2(y, x), y.atan2(x));
+            worst = worst.max((ours - theirs).abs() / ulp(theirs).max(f64::MIN_POSITIVE));
+        }
+        assert!(worst <= 2.0, "worst error {worst} ulp");
+        // Axes, diagonals, the reduction's switch point, signed zeros, tiny and huge and non-finite arguments.
+        let t = super::TAN_PI_8;
+        let special = [0.0, -0.0, 1.0, -1.0, t, -t, 1e-310, -1e-310, 1e300, -1e300, f64::INFINITY, -f64::INFINITY];
+        for &y in &special {
+            for &x in &special {
+                let (ours, theirs) = (atan2(y, x), y.atan2(x));
+                assert!(
+                    ours.to_bits() == theirs.to_bits() || (ours - theirs).abs() <= 2.0 * ulp(theirs),
+                    "atan2({y:e}, {x:e}) = {ours:e}, libm {theirs:e}"
+                );
+            }
+        }
+        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
     }
 }
