@@ -110,7 +110,7 @@ const PI: (f64, f64) = (std::f64::consts::PI, 1.224_646_799_147_353_2e-16);
 /// tan(π/8), atan t = π/4 + atan z with z = (a − b)/(a + b), so |z| ≤ tan(π/8)
 /// and one division serves both cases. atan z = z + z·w·Q(w), w = z², where
 /// 1 + w·Q(w) is the degree-10 interpolant of atan(√w)/√w at the Chebyshev
-/// nodes of [0, tan²(π/8)] (coefficients computed in 60-digit arithmetic,
+/// nodes of [0, tan²(π/8)] (coefficients from `scripts/atan-coefficients.py`, in 60-digit arithmetic,
 /// largest relative error 3.5e-17), summed by Estrin's scheme. Then π/2 − r
 /// when |y| > |x|, π − r when x < 0, and the sign of y. Both zero, a
 /// non-finite or a huge (≥ 1e300) argument: `f64::atan2`'s conventions.
@@ -127,7 +127,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
         -0.3333333333332844,
         0.1999999999885511,
         -0.14285714180976467,
-        0.11111106180455944,
+        0.11111106180455946,
         -0.09090773074808414,
         0.07689953496306857,
         -0.06640233930429408,
