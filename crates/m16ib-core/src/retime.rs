@@ -176,12 +176,13 @@ fn shrunk(limits: &Limits) -> Limits {
 }
 
 /// The constraints at one grid point s of `path` (see the module doc), `limits` shrunk.
-fn stage(robot: &Robot, path: &PathFn, s: f64, limits: &Limits, drives: Option<&Drives>) -> Result<Stage> {
+/// Written into `st` (a default [`Stage`]) in place: a stage is a kilobyte, and 1000 of them are built per grid.
+#[inline(always)]
+fn stage(st: &mut Stage, robot: &Robot, path: &PathFn, s: f64, limits: &Limits, drives: Option<&Drives>) -> Result<()> {
     let k = 1.0 - SAFETY; // the drives' limits; `limits` come shrunk ([`shrunk`])
     let (q, d1, d2) = path(s);
     let (c, a, b) = coefficients(robot, &q, &d1, &d2);
     check_static(&c, s, limits, drives)?;
-    let mut st = Stage::default();
     for j in 0..NJ {
         let joint = j + 1;
         if let Some(v) = limits.qd_max[j] {
@@ -222,12 +223,13 @@ fn stage(robot: &Robot, path: &PathFn, s: f64, limits: &Limits, drives: Option<&
             }
         }
     }
-    Ok(st)
+    Ok(())
 }
 
 /// c = RNEA(q, 0, 0), a = RNEA(q, 0, q′) − c, b = RNEA(q, q′, q″) − c: the three
 /// recursions side by side in one SIMD pass ([`rnea_generic`] on [`Lanes`]),
 /// with the rotors' share (armature) added as [`Robot::rnea`] adds it.
+#[inline(always)]
 fn coefficients(
     robot: &Robot,
     q: &Vector6<f64>,
@@ -282,6 +284,47 @@ fn check_static(g: &Vector6<f64>, s: f64, limits: &Limits, drives: Option<&Drive
     Ok(())
 }
 
+/// The stage of every grid point. On x86-64 with AVX2 the loop is compiled a
+/// second time for it (four lanes in one register; no FMA, so the same
+/// arithmetic and the same bits), chosen at run time as `aba` and `crba` do.
+fn stages(robot: &Robot, path: &PathFn, s: &[f64], limits: &Limits, drives: Option<&Drives>) -> Result<Vec<Stage>> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2, checked just above.
+            return unsafe { stages_avx2(robot, path, s, limits, drives) };
+        }
+    }
+    stages_plain(robot, path, s, limits, drives)
+}
+
+#[inline(always)]
+fn stages_plain(
+    robot: &Robot,
+    path: &PathFn,
+    s: &[f64],
+    limits: &Limits,
+    drives: Option<&Drives>,
+) -> Result<Vec<Stage>> {
+    let mut stages = vec![Stage::default(); s.len()];
+    for (st, &si) in stages.iter_mut().zip(s) {
+        stage(st, robot, path, si, limits, drives)?;
+    }
+    Ok(stages)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn stages_avx2(
+    robot: &Robot,
+    path: &PathFn,
+    s: &[f64],
+    limits: &Limits,
+    drives: Option<&Drives>,
+) -> Result<Vec<Stage>> {
+    stages_plain(robot, path, s, limits, drives)
+}
+
 /// TOPP-RA on a uniform grid of `intervals` over `path`.
 fn solve(
     robot: &Robot,
@@ -292,7 +335,7 @@ fn solve(
 ) -> Result<(Profile, Vec<Stage>)> {
     let s: Vec<f64> = (0..=intervals).map(|i| i as f64 / intervals as f64).collect();
     let limits = &shrunk(limits);
-    let stages = s.iter().map(|&si| stage(robot, path, si, limits, drives)).collect::<Result<Vec<Stage>>>()?;
+    let stages = stages(robot, path, &s, limits, drives)?;
     if stages.iter().all(|st| st.len == 0 && !st.x_max.is_finite()) {
         return Err(Error::invalid(
             "limits",

@@ -68,11 +68,15 @@ impl Default for Stage {
 }
 
 impl Stage {
-    /// Adds a row (ignored when both bounds are infinite).
+    /// Adds a row (ignored when both bounds are infinite), scaled by 1/|a|
+    /// when it bounds u (the same constraint, with a = ±1: the passes then
+    /// need no division per row).
     pub fn push(&mut self, row: Row) {
         if row.lo.is_finite() || row.hi.is_finite() {
             assert!(self.len < MAX_ROWS, "more than {MAX_ROWS} constraint rows");
-            self.rows[self.len] = row;
+            let scale = if bounds_u(&row) { 1.0 / row.a.abs() } else { 1.0 };
+            self.rows[self.len] =
+                Row { a: row.a * scale, b: row.b * scale, lo: row.lo * scale, hi: row.hi * scale, tag: row.tag };
             self.len += 1;
         }
     }
@@ -84,6 +88,12 @@ impl Stage {
             self.x_max_tag = tag;
         }
     }
+}
+
+/// True when the row bounds u: a ≠ 0 and not negligible beside b (else it
+/// bounds x alone).
+fn bounds_u(r: &Row) -> bool {
+    r.a != 0.0 && r.a.abs() > 1e-12 * r.b.abs()
 }
 
 /// The time-optimal profile on the grid.
@@ -115,19 +125,34 @@ struct Lin {
     beta: f64,
 }
 
+/// Bounds on u at one stage: `lower[..nl]` and `upper[..nu]`, reused from stage to stage.
+struct UBounds {
+    lower: [Lin; MAX_ROWS + 1],
+    nl: usize,
+    upper: [Lin; MAX_ROWS + 1],
+    nu: usize,
+}
+
+impl UBounds {
+    fn new() -> Self {
+        UBounds { lower: [Lin::default(); MAX_ROWS + 1], nl: 0, upper: [Lin::default(); MAX_ROWS + 1], nu: 0 }
+    }
+    fn lower(&self) -> &[Lin] {
+        &self.lower[..self.nl]
+    }
+    fn upper(&self) -> &[Lin] {
+        &self.upper[..self.nu]
+    }
+}
+
 /// The lower and upper bounds stage `st` puts on u as functions of x, with
-/// x + 2Δu ∈ [next_lo, next_hi]; and the x-range rows without u leave.
-fn bounds(
-    st: &Stage,
-    delta: f64,
-    next: (f64, f64),
-) -> ([Lin; MAX_ROWS + 1], usize, [Lin; MAX_ROWS + 1], usize, (f64, f64)) {
-    let mut lower = [Lin::default(); MAX_ROWS + 1];
-    let mut upper = [Lin::default(); MAX_ROWS + 1];
-    let (mut nl, mut nu) = (0, 0);
+/// x + 2Δu ∈ [next_lo, next_hi], written into `out`; returns the x-range rows without u leave.
+fn bounds(st: &Stage, delta: f64, next: (f64, f64), out: &mut UBounds) -> (f64, f64) {
+    let UBounds { lower, nl, upper, nu } = out;
+    (*nl, *nu) = (0, 0);
     let mut xr: (f64, f64) = (0.0, st.x_max);
     for r in &st.rows[..st.len] {
-        if r.a == 0.0 || r.a.abs() <= 1e-12 * r.b.abs() {
+        if !bounds_u(r) {
             // lo ≤ b x ≤ hi: a bound on x alone.
             if r.b > 0.0 {
                 xr.0 = xr.0.max(r.lo / r.b);
@@ -142,44 +167,148 @@ fn bounds(
         }
         // (lo − b x)/a and (hi − b x)/a; which is the lower bound depends on the sign of a.
         let (l, h) = if r.a > 0.0 { (r.lo, r.hi) } else { (r.hi, r.lo) };
-        let inv = 1.0 / r.a;
+        let inv = if r.a.abs() == 1.0 { r.a } else { 1.0 / r.a };
         let beta = -r.b * inv;
         if l.is_finite() {
-            lower[nl] = Lin { alpha: l * inv, beta };
-            nl += 1;
+            lower[*nl] = Lin { alpha: l * inv, beta };
+            *nl += 1;
         }
         if h.is_finite() {
-            upper[nu] = Lin { alpha: h * inv, beta };
-            nu += 1;
+            upper[*nu] = Lin { alpha: h * inv, beta };
+            *nu += 1;
         }
     }
     // next_lo ≤ x + 2Δu ≤ next_hi
     let k = 1.0 / (2.0 * delta);
-    lower[nl] = Lin { alpha: next.0 * k, beta: -k };
-    nl += 1;
+    lower[*nl] = Lin { alpha: next.0 * k, beta: -k };
+    *nl += 1;
     if next.1.is_finite() {
-        upper[nu] = Lin { alpha: next.1 * k, beta: -k };
-        nu += 1;
+        upper[*nu] = Lin { alpha: next.1 * k, beta: -k };
+        *nu += 1;
     }
-    (lower, nl, upper, nu, xr)
+    xr
 }
 
 /// The interval of x for which some u meets every bound (empty: lo > hi).
-fn feasible_x(lower: &[Lin], upper: &[Lin], mut xr: (f64, f64)) -> (f64, f64) {
+///
+/// φ(x) = max_j L_j(x) − min_k H_k(x) is convex and piecewise linear, and x is
+/// feasible exactly when φ(x) ≤ 0, so the feasible x form an interval. Each end
+/// is found by Newton's method on φ from outside the interval ([`edge`]): from
+/// x̄ of the speed bounds downwards and from x̲ upwards. A tangent of a convex
+/// function lies below it, so no step overshoots the edge, and each step lands
+/// on a crossing of two lines: a few steps over the m lines instead of the m²
+/// pairs of the direct formulation ([`feasible_x_pairwise`], kept as the
+/// tests' reference and as the fallback).
+fn feasible_x(lower: &[Lin], upper: &[Lin], xr: (f64, f64)) -> (f64, f64) {
+    const EMPTY: (f64, f64) = (1.0, 0.0);
+    if !(xr.0 <= xr.1) {
+        return EMPTY;
+    }
+    let cap = 2 * (lower.len() + upper.len()) + 4;
+    match (edge(lower, upper, xr.1, -1.0, cap), edge(lower, upper, xr.0, 1.0, cap)) {
+        (Edge::At(hi), Edge::At(lo)) if lo <= hi => (lo.max(xr.0), hi.min(xr.1)),
+        (Edge::Empty, _) | (_, Edge::Empty) => EMPTY,
+        _ => feasible_x_pairwise(lower, upper, xr),
+    }
+}
+
+/// What [`edge`] found.
+#[derive(Debug, PartialEq)]
+enum Edge {
+    /// The end of the feasible interval.
+    At(f64),
+    /// No x is feasible.
+    Empty,
+    /// No answer within the step budget (degenerate rounding): use the pairwise scan.
+    GaveUp,
+}
+
+/// The end of {x : φ(x) ≤ 0} reached from `start` moving in `dir` (−1: down
+/// from an upper bound, possibly +∞; +1: up from a lower bound), by Newton
+/// steps on φ with its one-sided slope in the direction of travel.
+fn edge(lower: &[Lin], upper: &[Lin], start: f64, dir: f64, cap: usize) -> Edge {
+    if lower.is_empty() || upper.is_empty() {
+        return Edge::At(start); // φ = −∞: every x is feasible
+    }
+    let mut x = start;
+    if x == f64::INFINITY {
+        // From +∞: the lines that dominate there, the greatest slope among the lower
+        // bounds and the least among the upper ones (ties by the offset).
+        let key = |c: &&Lin| (c.beta, c.alpha);
+        let by = |a: &&Lin, b: &&Lin| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal);
+        let (Some(l), Some(h)) = (lower.iter().max_by(by), upper.iter().min_by(by)) else {
+            return Edge::GaveUp;
+        };
+        let c = l.beta - h.beta;
+        if c < 0.0 || (c == 0.0 && l.alpha <= h.alpha) {
+            return Edge::At(x); // φ ≤ 0 far out: unbounded
+        }
+        if c == 0.0 {
+            return Edge::Empty; // φ non-increasing and positive at +∞: positive everywhere
+        }
+        x = (h.alpha - l.alpha) / c;
+    }
+    if !x.is_finite() {
+        return Edge::GaveUp;
+    }
+    for _ in 0..cap {
+        // The active lines at x: the greatest lower bound and the least upper bound,
+        // ties broken towards the slope seen when moving in `dir`.
+        let (mut fl, mut l) = (f64::NEG_INFINITY, lower[0]);
+        for c in lower {
+            let v = c.alpha + c.beta * x;
+            if v > fl || (v == fl && dir * c.beta > dir * l.beta) {
+                (fl, l) = (v, *c);
+            }
+        }
+        let (mut gh, mut h) = (f64::INFINITY, upper[0]);
+        for c in upper {
+            let v = c.alpha + c.beta * x;
+            if v < gh || (v == gh && dir * c.beta < dir * h.beta) {
+                (gh, h) = (v, *c);
+            }
+        }
+        if fl <= gh {
+            return Edge::At(x);
+        }
+        if dir * (l.beta - h.beta) >= 0.0 {
+            return Edge::Empty; // φ > 0 here and not falling in the direction of travel
+        }
+        // The crossing of the two active lines: the root of φ's tangent.
+        let next = (h.alpha - l.alpha) / (l.beta - h.beta);
+        if !(dir * (next - x) > 0.0) {
+            return Edge::At(x); // no progress: φ(x) > 0 by rounding only
+        }
+        x = next;
+    }
+    Edge::GaveUp
+}
+
+/// [`feasible_x`] by the direct formulation: one inequality c x ≤ d per pair of
+/// a lower and an upper bound; the tightest bound d/c on each side is found by
+/// comparing fractions crosswise (d c′ < d′ c for positive denominators), so
+/// that one division per side is left instead of one per pair.
+fn feasible_x_pairwise(lower: &[Lin], upper: &[Lin], xr: (f64, f64)) -> (f64, f64) {
+    // x ≤ up.0 / up.1 and x ≥ down.0 / down.1, denominators positive.
+    let (mut up, mut down) = ((xr.1, 1.0), (xr.0, 1.0));
     for l in lower {
         for h in upper {
             // l.alpha + l.beta x ≤ h.alpha + h.beta x
             let (c, d) = (l.beta - h.beta, h.alpha - l.alpha);
             if c > 0.0 {
-                xr.1 = xr.1.min(d / c);
+                if d * up.1 < up.0 * c {
+                    up = (d, c);
+                }
             } else if c < 0.0 {
-                xr.0 = xr.0.max(d / c);
+                if d * down.1 < down.0 * c {
+                    down = (-d, -c);
+                }
             } else if d < 0.0 {
                 return (1.0, 0.0);
             }
         }
     }
-    xr
+    (down.0 / down.1, up.0 / up.1)
 }
 
 /// The time-optimal profile over grid `s` (N + 1 points, increasing, from 0 to 1)
@@ -193,13 +322,14 @@ pub fn topp_ra(s: &[f64], stages: &[Stage]) -> Result<Profile> {
     }
     // Backward pass: K_N = {0} ∩ Ω_N, then K_i from K_{i+1}.
     let mut k = vec![(0.0, 0.0); n];
+    let mut ub = UBounds::new();
     let last = &stages[n - 1];
     if last.x_max < 0.0 {
         return Err(Error::invalid("grid", n - 1, "no state at rest meets the constraints at the end of the path"));
     }
     for i in (0..n - 1).rev() {
-        let (lower, nl, upper, nu, xr) = bounds(&stages[i], s[i + 1] - s[i], k[i + 1]);
-        let xr = feasible_x(&lower[..nl], &upper[..nu], xr);
+        let xr = bounds(&stages[i], s[i + 1] - s[i], k[i + 1], &mut ub);
+        let xr = feasible_x(ub.lower(), ub.upper(), xr);
         if xr.0.is_nan() || xr.1.is_nan() || xr.0 > xr.1 {
             return Err(Error::invalid(
                 "grid",
@@ -217,10 +347,10 @@ pub fn topp_ra(s: &[f64], stages: &[Stage]) -> Result<Profile> {
     let mut u = vec![0.0; n - 1];
     for i in 0..n - 1 {
         let delta = s[i + 1] - s[i];
-        let (lower, nl, upper, nu, _) = bounds(&stages[i], delta, k[i + 1]);
+        bounds(&stages[i], delta, k[i + 1], &mut ub);
         let xi = x[i];
-        let lo = lower[..nl].iter().map(|l| l.alpha + l.beta * xi).fold(f64::NEG_INFINITY, f64::max);
-        let hi = upper[..nu].iter().map(|h| h.alpha + h.beta * xi).fold(f64::INFINITY, f64::min);
+        let lo = ub.lower().iter().map(|l| l.alpha + l.beta * xi).fold(f64::NEG_INFINITY, f64::max);
+        let hi = ub.upper().iter().map(|h| h.alpha + h.beta * xi).fold(f64::INFINITY, f64::min);
         let ui = if hi.is_finite() { hi.max(lo) } else { lo };
         // Rounding may leave x_{i+1} a hair outside K_{i+1}: clamp.
         let next = (xi + 2.0 * delta * ui).clamp(k[i + 1].0, k[i + 1].1).max(0.0);
@@ -241,4 +371,51 @@ pub fn topp_ra(s: &[f64], stages: &[Stage]) -> Result<Profile> {
         t[i + 1] = t[i] + 2.0 * (s[i + 1] - s[i]) / v;
     }
     Ok(Profile { s: s.to_vec(), x, u, controllable: k, t })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{feasible_x, feasible_x_pairwise, Lin};
+
+    /// Newton's edges agree with the pairwise scan on random sets of bounds:
+    /// feasible and empty, bounded and unbounded, with parallel and repeated lines.
+    #[test]
+    fn newton_edges_agree_with_the_pairwise_scan() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut empty, mut bounded, mut unbounded) = (0, 0, 0);
+        for case in 0..20_000 {
+            let (nl, nu) = (1 + case % 13, 1 + (case / 13) % 13);
+            let mut line = |scale: f64| {
+                let beta = if case % 7 == 0 { (4.0 * next()).round() } else { scale * next() };
+                Lin { alpha: 10.0 * next() + scale, beta }
+            };
+            let lower: Vec<Lin> = (0..nl).map(|_| line(-3.0)).collect();
+            let mut upper: Vec<Lin> = (0..nu).map(|_| line(3.0)).collect();
+            if case % 11 == 0 {
+                upper.push(lower[0]); // a repeated line: the set may shrink to a point
+            }
+            let xr = (
+                if case % 5 == 0 { 2.0 * next().abs() } else { 0.0 },
+                if case % 3 == 0 { f64::INFINITY } else { 20.0 * next().abs() },
+            );
+            let (a, b) = (feasible_x(&lower, &upper, xr), feasible_x_pairwise(&lower, &upper, xr));
+            let tol = |x: f64, y: f64| x == y || (x - y).abs() <= 1e-12 * (1.0 + x.abs().max(y.abs()));
+            if b.0 > b.1 {
+                empty += 1;
+                assert!(a.0 > a.1 || tol(a.0, a.1), "case {case}: pairwise empty {b:?}, Newton {a:?}");
+            } else {
+                if b.1.is_finite() {
+                    bounded += 1
+                } else {
+                    unbounded += 1
+                }
+                assert!(tol(a.0, b.0) && tol(a.1, b.1), "case {case}: pairwise {b:?}, Newton {a:?}");
+            }
+        }
+        assert!(empty > 1000 && bounded > 1000 && unbounded > 100, "cases {empty} {bounded} {unbounded}");
+    }
 }
