@@ -201,7 +201,7 @@ fn bounds(st: &Stage, delta: f64, next: (f64, f64), out: &mut UBounds) -> (f64, 
 /// tests' reference and as the fallback).
 fn feasible_x(lower: &[Lin], upper: &[Lin], xr: (f64, f64)) -> (f64, f64) {
     const EMPTY: (f64, f64) = (1.0, 0.0);
-    if !(xr.0 <= xr.1) {
+    if xr.0.is_nan() || xr.1.is_nan() || xr.0 > xr.1 {
         return EMPTY;
     }
     let cap = 2 * (lower.len() + upper.len()) + 4;
@@ -276,7 +276,7 @@ fn edge(lower: &[Lin], upper: &[Lin], start: f64, dir: f64, cap: usize) -> Edge 
         }
         // The crossing of the two active lines: the root of φ's tangent.
         let next = (h.alpha - l.alpha) / (l.beta - h.beta);
-        if !(dir * (next - x) > 0.0) {
+        if next.is_nan() || dir * (next - x) <= 0.0 {
             return Edge::At(x); // no progress: φ(x) > 0 by rounding only
         }
         x = next;
