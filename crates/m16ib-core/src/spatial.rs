@@ -739,8 +739,10 @@ fn shift_k(m: u32, r: &Vector3<f64>, i: &Articulated) -> Articulated {
         cross_k(m, r, &c.column(2).into_owned()),
     ]);
     // (r× Bᵀ)_{jk} = (r × B_{k·})_j and (−B'' r×)_{jk} = (r × B''_{j·})_k.
-    let p = [0, 1, 2].map(|k| cross_k(m, r, &b.row(k).transpose()));
-    let q = [0, 1, 2].map(|j| cross_k(m, r, &b2.row(j).transpose()));
+    // Spelled out, not `[0, 1, 2].map(…)`: that one is not inlined into the passes.
+    let p_k = |k: usize| cross_k(m, r, &b.row(k).transpose());
+    let q_j = |j: usize| cross_k(m, r, &b2.row(j).transpose());
+    let (p, q) = ([p_k(0), p_k(1), p_k(2)], [q_j(0), q_j(1), q_j(2)]);
     let e = |j: usize, k: usize| a[(j, k)] + p[k][j] + q[j][k];
     let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
     Articulated { a: Matrix3::new(e(0, 0), xy, xz, xy, e(1, 1), yz, xz, yz, e(2, 2)), b: b2, c: *c }
@@ -801,8 +803,9 @@ impl<const K: XCode> XformK<K> {
         };
         // Rz B Rzᵀ with B's row z zero.
         let b2 = {
-            let t0 = [0, 1, 2].map(|k| c * b[(0, k)] - s * b[(1, k)]);
-            let t1 = [0, 1, 2].map(|k| s * b[(0, k)] + c * b[(1, k)]);
+            let t0_k = |k: usize| c * b[(0, k)] - s * b[(1, k)];
+            let t1_k = |k: usize| s * b[(0, k)] + c * b[(1, k)];
+            let (t0, t1) = ([t0_k(0), t0_k(1), t0_k(2)], [t1_k(0), t1_k(1), t1_k(2)]);
             let col = |t: &[f64; 3]| (c * t[0] - s * t[1], s * t[0] + c * t[1], t[2]);
             let ((b00, b01, b02), (b10, b11, b12)) = (col(&t0), col(&t1));
             Matrix3::new(b00, b01, b02, b10, b11, b12, 0.0, 0.0, 0.0)
