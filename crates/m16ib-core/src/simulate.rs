@@ -209,9 +209,10 @@ pub fn simulate(robot: &Robot, plan: &Trajectory, opts: &SimOptions) -> Result<S
     let step = 1.0 / opts.substeps as f64; // in units of the interval
     let dt = h * step;
 
-    // q̈ of the closed loop at fraction s of interval `iv`.
-    let accel = |iv: &Interval, s: f64, q: &Vector6<f64>, qd: &Vector6<f64>| -> (Vector6<f64>, Vector6<f64>) {
-        let (q_ref, qd_ref, tau_ff) = iv.at(s);
+    // q̈ of the closed loop given the reference (q_ref, q̇_ref, τ_ff) at that time.
+    type Reference = (Vector6<f64>, Vector6<f64>, Vector6<f64>);
+    let accel = |r: &Reference, q: &Vector6<f64>, qd: &Vector6<f64>| -> (Vector6<f64>, Vector6<f64>) {
+        let (q_ref, qd_ref, tau_ff) = r;
         let tau = tau_ff + kp.component_mul(&(q_ref - q)) + kd.component_mul(&(qd_ref - qd));
         (robot.forward_dynamics(q, qd, &tau), tau)
     };
@@ -223,7 +224,8 @@ pub fn simulate(robot: &Robot, plan: &Trajectory, opts: &SimOptions) -> Result<S
         // The sample: state, applied torque and q̈ at t_k (from the interval that starts here,
         // or, at the last sample, the one that ends here).
         let (iv, s) = if k + 1 < n { (Interval { plan, k, h }, 0.0) } else { (Interval { plan, k: k - 1, h }, 1.0) };
-        let (qdd, tau) = accel(&iv, s, &q, &qd);
+        let mut r0 = iv.at(s);
+        let (qdd, tau) = accel(&r0, &q, &qd);
         if !(qdd.iter().chain(q.iter()).chain(qd.iter()).all(|x| x.is_finite())) {
             return Err(Error::invalid(
                 "substeps",
@@ -243,18 +245,22 @@ pub fn simulate(robot: &Robot, plan: &Trajectory, opts: &SimOptions) -> Result<S
         if k + 1 == n {
             break;
         }
-        // RK4 over the interval, `substeps` steps of dt = h/substeps.
+        // RK4 over the interval, `substeps` steps of dt = h/substeps; the reference at
+        // each step's start, middle and end interpolated once (the end is the next start).
         for j in 0..opts.substeps {
             let s0 = j as f64 * step;
-            let (a1, _) = accel(&iv, s0, &q, &qd);
+            let (r_mid, r1) = (iv.at(s0 + 0.5 * step), iv.at((j + 1) as f64 * step));
+            // The first step starts from the sample's own state and reference: its q̈ is known.
+            let a1 = if j == 0 { qdd } else { accel(&r0, &q, &qd).0 };
             let (q2, v2) = (q + qd * (0.5 * dt), qd + a1 * (0.5 * dt));
-            let (a2, _) = accel(&iv, s0 + 0.5 * step, &q2, &v2);
+            let (a2, _) = accel(&r_mid, &q2, &v2);
             let (q3, v3) = (q + v2 * (0.5 * dt), qd + a2 * (0.5 * dt));
-            let (a3, _) = accel(&iv, s0 + 0.5 * step, &q3, &v3);
+            let (a3, _) = accel(&r_mid, &q3, &v3);
             let (q4, v4) = (q + v3 * dt, qd + a3 * dt);
-            let (a4, _) = accel(&iv, s0 + step, &q4, &v4);
+            let (a4, _) = accel(&r1, &q4, &v4);
             q += (qd + v2 * 2.0 + v3 * 2.0 + v4) * (dt / 6.0);
             qd += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (dt / 6.0);
+            r0 = r1;
         }
     }
     sim.traj.check_bounds("the simulation", || {
