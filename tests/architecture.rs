@@ -121,7 +121,7 @@ const LAYERS: [(&str, &[&str]); 8] = [
             "xml_scan",
         ],
     ),
-    ("jobs", &["summary", "summary_json", "lift", "dynamics", "retime", "min_time", "simulate"]),
+    ("jobs", &["summary", "summary_json", "lift", "dynamics", "retime", "min_time", "simulate", "sweep"]),
 ];
 
 #[test]

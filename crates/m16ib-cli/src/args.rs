@@ -33,6 +33,9 @@ pub enum Command {
     /// joint ranges and speeds, link masses, centres of mass and inertias, and any inertia that
     /// no real body has.
     Robot(RobotShowArgs),
+    /// The lift's envelope: `lift` at every point of a payload × height × time grid (on every
+    /// core), one row per point in DIR/sweep.csv, and heat maps of feasibility and peak torque.
+    Sweep(SweepArgs),
 }
 
 /// `m16ib ik`.
@@ -302,6 +305,64 @@ pub struct LiftArgs {
     pub drives: DrivesArgs,
     #[command(flatten)]
     pub visuals: VisualArgs,
+}
+
+/// `m16ib sweep`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SweepArgs {
+    /// Payload masses (kg): a list `a,b,c` or a range `start:stop:step` (stop included when it
+    /// falls on the grid).
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
+    pub mass: String,
+    /// Heights (m): a list or a range, as --mass.
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
+    pub height: String,
+    /// Durations (s): a list or a range, as --mass; or `min`: the shortest duration at each
+    /// payload and height (as `lift --time min`).
+    #[arg(long, value_name = "SPEC|min", allow_hyphen_values = true)]
+    pub time: String,
+    /// Sample period (s); must divide every --time into whole steps.
+    #[arg(long, value_name = "S", default_value_t = 0.04, value_parser = finite_f64, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// Start point of the flange origin in the base frame (m) [default: the robot's task].
+    #[arg(long, value_name = "X,Y,Z", value_parser = vec3, allow_hyphen_values = true)]
+    pub start: Option<[f64; 3]>,
+    /// Direction of motion in the base frame (normalised).
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1", value_parser = vec3, allow_hyphen_values = true)]
+    pub direction: [f64; 3],
+    /// IK start guess for the first path point (rad) [default: the robot's task].
+    #[arg(long, value_name = "Q1,…,Q6", value_parser = vec6, allow_hyphen_values = true)]
+    pub q0: Option<[f64; 6]>,
+    /// The robot, as for `lift --robot`.
+    #[arg(long = "robot", value_name = "FILE.urdf|FILE.json|NAME")]
+    pub urdf: Option<PathBuf>,
+    /// With a URDF --robot: the link the chain starts from.
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub base_link: Option<String>,
+    /// With a URDF --robot: the link whose frame is the flange F_7.
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub tip_link: Option<String>,
+    /// The payload's centre of mass in F_7 (m), as for `lift`.
+    #[arg(long, value_name = "X,Y,Z", value_parser = vec3, allow_hyphen_values = true)]
+    pub payload_com: Option<[f64; 3]>,
+    /// The payload's inertia about its centre of mass (kg·m²), as for `lift`.
+    #[arg(long, value_name = "IXX,IYY,IZZ[,IXY,IXZ,IYZ]", value_parser = inertia6, allow_hyphen_values = true)]
+    pub payload_inertia: Option<[f64; 6]>,
+    /// JSON limits file, as for `lift --limits`.
+    #[arg(long, value_name = "FILE")]
+    pub limits: Option<PathBuf>,
+    #[command(flatten)]
+    pub drives: DrivesArgs,
+    /// Threads [default: every core].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub jobs: Option<u32>,
+    /// Output folder (created if needed); receives sweep.csv and plots/sweep_*.png.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    /// Do not write the heat maps.
+    #[arg(long)]
+    pub no_plots: bool,
 }
 
 /// `lift --profile` choices.

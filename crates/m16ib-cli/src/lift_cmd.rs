@@ -20,7 +20,7 @@ use crate::robot_arg::load_robot;
 use crate::verdict;
 
 /// The first guess of `--time min` (the report's T), which with `--dt` sets the sample count.
-const DEFAULT_TIME: f64 = 10.0;
+pub const DEFAULT_TIME: f64 = 10.0;
 
 pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     let started = Instant::now();
@@ -65,12 +65,10 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         let b = &found.binding;
         say!(
             "m16ib lift --time min: the shortest duration is {:.6} s ({samples} intervals of {:.6} s); \
-             what binds: {} {} {} at t = {:.4} s",
+             what binds: {} at t = {:.4} s",
             found.duration,
             spec.path.dt,
-            if b.quantity.starts_with("motor") { "motor" } else { "joint" },
-            b.joint,
-            b.quantity.trim_start_matches("motor_").replace('_', " "),
+            b.name(),
             b.t
         );
         found.traj

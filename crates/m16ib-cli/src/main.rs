@@ -27,6 +27,7 @@ mod retime_cmd;
 mod robot_arg;
 mod robot_cmd;
 mod simulate_cmd;
+mod sweep_cmd;
 mod urdf_cmd;
 mod verdict;
 
@@ -45,6 +46,7 @@ fn main() -> ExitCode {
         args::Command::Retime(a) => retime_cmd::run(&a),
         args::Command::Ik(a) => ik_cmd::run(&a),
         args::Command::Robot(a) => robot_cmd::run(&a),
+        args::Command::Sweep(a) => sweep_cmd::run(&a),
     };
     match result {
         Ok(code) => code,
@@ -75,7 +77,8 @@ fn describe(e: &m16ib_core::Error) -> String {
     }
 }
 
-/// 2 for bad arguments (as clap's usage errors) and unusable robot files, 1 for everything else
+/// 2 for bad arguments (as clap's usage errors) and unusable robot files, 130 for a sweep stopped
+/// by Ctrl-C (the shell's code for SIGINT), 1 for everything else
 /// (3, a limit exceeded under `--strict`, is a successful run's code: [`verdict`]).
 fn exit_code(e: &m16ib_core::Error) -> u8 {
     use m16ib_core::Error;
@@ -86,6 +89,7 @@ fn exit_code(e: &m16ib_core::Error) -> u8 {
         | Error::MissingInertia { .. }
         | Error::NonPhysicalInertia { .. }
         | Error::NotOpw { .. } => 2,
+        Error::SweepInterrupted { .. } => 130,
         _ => 1,
     }
 }

@@ -95,3 +95,30 @@ pub fn write_run(
         out.remove_created()
     })
 }
+
+/// Writes `files` (name, bytes) into `dir` and `plots` into `dir/plots/` as one staged set
+/// (all or nothing; the folders this run created are removed again on failure).
+pub fn write_files(dir: &Path, files: &[(String, Vec<u8>)], plots: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>> {
+    let out = OutDir::create(dir)?;
+    let plot_dir = if plots.is_empty() {
+        None
+    } else {
+        Some(OutDir::create(&out.path.join("plots")).inspect_err(|_| out.remove_created())?)
+    };
+    let written = (|| {
+        let mut staged = Staged::new();
+        for (name, bytes) in files {
+            staged.add(out.path.join(name), bytes)?;
+        }
+        if let Some(p) = &plot_dir {
+            for (name, bytes) in plots {
+                staged.add(p.path.join(name), bytes)?;
+            }
+        }
+        staged.commit()
+    })();
+    written.inspect_err(|_| {
+        plot_dir.iter().for_each(OutDir::remove_created);
+        out.remove_created()
+    })
+}

@@ -40,11 +40,7 @@ pub fn summarise(
     dwell: f64,
     command: &str,
 ) -> Result<(Trajectory, Summary, String)> {
-    let traj = match drives {
-        Some(d) => traj.with_motors(d),
-        None => traj,
-    };
-    let summary = Summary::of(robot, limits, &traj, drives, dwell)?;
+    let (traj, summary) = Summary::judge(robot, limits, traj, drives, dwell)?;
     let json = summary_json::to_json_string(&summary, robot, command)?;
     Ok((traj, summary, json))
 }

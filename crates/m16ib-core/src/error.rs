@@ -47,6 +47,16 @@ pub enum Error {
         iterations: usize,
     },
 
+    /// A sweep was stopped from outside (Ctrl-C) after `done` of its `total` grid points;
+    /// nothing of it is kept.
+    #[error("the sweep was interrupted after {done} of {total} grid points; nothing is written")]
+    SweepInterrupted {
+        /// Grid points evaluated.
+        done: usize,
+        /// Grid points asked for.
+        total: usize,
+    },
+
     /// An IK solution (or a joint value given by the user) lies outside a joint range.
     #[error(
         "joint {joint} at {:.3}° is outside its range [{:.1}°, {:.1}°]",

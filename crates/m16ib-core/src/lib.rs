@@ -54,6 +54,7 @@
 //! | | [`min_time`] | `lift --time min`: the shortest duration of the report's profile under the limits |
 //! | | [`retime`] | the fastest motion along a trajectory's path under the limits (TOPP-RA) |
 //! | | [`simulate`] | the torques applied: forward dynamics, PD loop, RK4 |
+//! | | [`sweep`] | the lift's envelope: every point of a mass × height × time grid, on every core |
 //!
 //! Conventions: SI units and radians; frames as in the report (F_i carries
 //! joint i's axis as z; link i carries F_{i+1}); twists and Jacobian rows are
@@ -103,6 +104,7 @@ mod spatial;
 pub mod spline;
 pub mod summary;
 pub mod summary_json;
+pub mod sweep;
 pub mod topp;
 pub mod trajectory;
 pub mod trig;

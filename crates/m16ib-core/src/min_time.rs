@@ -32,6 +32,17 @@ pub struct Binding {
     pub t: f64,
 }
 
+impl Binding {
+    /// `joint 2 torque`, `motor 2 peak torque`, `motor 3 rms torque`, `motor 1 speed`.
+    pub fn name(&self) -> String {
+        let (what, quantity) = match self.quantity.strip_prefix("motor_") {
+            Some(q) => ("motor", q),
+            None => ("joint", self.quantity.as_str()),
+        };
+        format!("{what} {} {}", self.joint, quantity.replace('_', " "))
+    }
+}
+
 /// The shortest lift.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shortest {
@@ -41,22 +52,6 @@ pub struct Shortest {
     pub traj: Trajectory,
     /// What binds.
     pub binding: Binding,
-}
-
-/// `traj` with its motor columns when there are drives, and its summary against every limit in force.
-fn judge(
-    robot: &Robot,
-    traj: Trajectory,
-    limits: &Limits,
-    drives: Option<&Drives>,
-    dwell: f64,
-) -> Result<(Trajectory, Summary)> {
-    let traj = match drives {
-        Some(d) => traj.with_motors(d),
-        None => traj,
-    };
-    let summary = Summary::of(robot, limits, &traj, drives, dwell)?;
-    Ok((traj, summary))
 }
 
 /// The worst excess of `s` relative to its limit, as a [`Binding`] (times scaled by `scale`).
@@ -99,7 +94,7 @@ pub fn shortest_lift(
         let mut s = *spec;
         s.path.duration = t;
         s.path.dt = t / samples as f64;
-        judge(robot, lift(robot, &s)?, limits, drives, dwell)
+        Summary::judge(robot, limits, lift(robot, &s)?, drives, dwell)
     };
     let t0 = if spec.path.duration.is_finite() && spec.path.duration > 0.0 { spec.path.duration } else { 10.0 };
     // A duration that holds: double until every limit holds.

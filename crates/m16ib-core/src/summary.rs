@@ -278,6 +278,23 @@ impl Summary {
         }
     }
 
+    /// `traj` with its motor columns when there are `drives` ([`Trajectory::with_motors`]), and
+    /// its summary against `limits` ([`Summary::of`]): what `m16ib lift` reports for a trajectory.
+    pub fn judge(
+        robot: &Robot,
+        limits: &Limits,
+        traj: Trajectory,
+        drives: Option<&Drives>,
+        dwell: f64,
+    ) -> Result<(Trajectory, Summary)> {
+        let traj = match drives {
+            Some(d) => traj.with_motors(d),
+            None => traj,
+        };
+        let summary = Summary::of(robot, limits, &traj, drives, dwell)?;
+        Ok((traj, summary))
+    }
+
     /// The same summary with the motor figures.
     pub fn with_motors(mut self, motors: Motors) -> Summary {
         self.motors = Some(motors);

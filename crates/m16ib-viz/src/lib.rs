@@ -34,5 +34,6 @@ pub mod schemas;
 
 pub use crate::mcap::{mcap_bytes, mcap_bytes_with_plan, write_log, write_mcap, McapOptions};
 pub use crate::plots::{
-    figures, motor_operating_points_figure, phase_plane_figure, tracking_error_figure, write_plots, Figure,
+    figures, heat_map_png, motor_operating_points_figure, phase_plane_figure, tracking_error_figure, write_plots,
+    Figure, HeatMap,
 };

@@ -625,3 +625,129 @@ mod tests {
         assert_eq!(tick_label(-0.5, 0.1, 1), "-0.5");
     }
 }
+
+/// A heat map of a sweep ([`heat_map_png`]): one cell per grid point (x across, y up,
+/// equally spaced whatever the values), coloured by `values`, over the points' feasibility.
+#[derive(Clone, Copy, Debug)]
+pub struct HeatMap<'a> {
+    /// Title.
+    pub title: &'a str,
+    /// Subtitle (the run).
+    pub subtitle: &'a str,
+    /// The x axis' label (with unit) and values.
+    pub x: (&'a str, &'a [f64]),
+    /// The y axis' label (with unit) and values.
+    pub y: (&'a str, &'a [f64]),
+    /// What the colour shows (with unit).
+    pub value_label: &'a str,
+    /// The value of cell (ix, iy) at `iy · x.len() + ix`; NaN where the point has none (its
+    /// lift failed: drawn grey).
+    pub values: &'a [f64],
+    /// Whether each cell's point is feasible (same layout); the others are hatched, and a
+    /// thick line separates the feasible cells from the rest: where the limits are reached.
+    pub feasible: &'a [bool],
+}
+
+/// Colour of `u` ∈ [0, 1] on the viridis scale (matplotlib's, by five of its stops).
+fn viridis(u: f64) -> Rgb {
+    const STOPS: [[f64; 3]; 5] =
+        [[68.0, 1.0, 84.0], [59.0, 82.0, 139.0], [33.0, 145.0, 140.0], [94.0, 201.0, 98.0], [253.0, 231.0, 37.0]];
+    let x = u.clamp(0.0, 1.0) * 4.0;
+    let k = (x.floor() as usize).min(3);
+    let f = x - k as f64;
+    std::array::from_fn(|c| (STOPS[k][c] + f * (STOPS[k + 1][c] - STOPS[k][c])).round() as u8)
+}
+
+/// The PNG of a sweep's heat map (1000 × 640 px): cells coloured by value with a colour bar,
+/// infeasible cells hatched, failed points grey, and the feasibility boundary drawn thick.
+/// Fails, naming the map, when the values or flags do not fill the grid.
+pub fn heat_map_png(map: &HeatMap) -> Result<Vec<u8>> {
+    let (nx, ny) = (map.x.1.len(), map.y.1.len());
+    if nx == 0 || ny == 0 || map.values.len() != nx * ny || map.feasible.len() != nx * ny {
+        return Err(Error::invalid(
+            "heat map",
+            map.title,
+            format!("needs {nx} × {ny} values and flags, got {} and {}", map.values.len(), map.feasible.len()),
+        ));
+    }
+    let mut c = Canvas::new(WIDTH, HEIGHT, WHITE);
+    let [l, top, _, _] = PLOT_AREA;
+    let (r, bot) = (WIDTH as f64 - 260.0, HEIGHT as f64 - 96.0);
+    heading(&mut c, map.title, map.subtitle, l, WIDTH as f64 - 112.0);
+    let (cw, ch) = ((r - l) / nx as f64, (bot - top) / ny as f64);
+    let cell = |ix: usize, iy: usize| (l + ix as f64 * cw, bot - (iy + 1) as f64 * ch);
+    let (lo, hi) = map
+        .values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let (vlo, vhi, vstep, vdec) = if lo <= hi { value_axis(lo, hi, 6.0) } else { (0.0, 1.0, 0.2, 1) };
+    let grey: Rgb = [200, 200, 200];
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let k = iy * nx + ix;
+            let (x0, y0) = cell(ix, iy);
+            let v = map.values[k];
+            let fill = if v.is_finite() { viridis((v - vlo) / (vhi - vlo)) } else { grey };
+            c.fill_rect(x0, y0, x0 + cw, y0 + ch, fill);
+            if !map.feasible[k] {
+                c.clip(x0, y0, x0 + cw, y0 + ch);
+                let mut d = -ch;
+                while d < cw {
+                    c.polyline(&[(x0 + d, y0 + ch), (x0 + d + ch, y0)], 1.4, WHITE, &[]);
+                    d += 9.0;
+                }
+                c.unclip();
+            }
+        }
+    }
+    // The feasibility boundary: between neighbours that differ, and around feasible edge cells.
+    let f = |ix: usize, iy: usize| map.feasible[iy * nx + ix];
+    let edge: Rgb = [200, 30, 30];
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let (x0, y0) = cell(ix, iy);
+            if ix + 1 < nx && f(ix, iy) != f(ix + 1, iy) {
+                c.polyline(&[(x0 + cw, y0), (x0 + cw, y0 + ch)], 3.5, edge, &[]);
+            }
+            if iy + 1 < ny && f(ix, iy) != f(ix, iy + 1) {
+                c.polyline(&[(x0, y0), (x0 + cw, y0)], 3.5, edge, &[]);
+            }
+        }
+    }
+    c.rect(snap(l), snap(top), snap(r), snap(bot), BLACK);
+    // Axis labels at the cell centres, at most about ten per axis.
+    let label = |v: f64| format!("{}", m16ib_core::error::Number(v));
+    for ix in (0..nx).step_by(nx.div_ceil(10)) {
+        let xp = snap(l + (ix as f64 + 0.5) * cw);
+        c.polyline(&[(xp, bot), (xp, bot + 6.0)], 1.0, BLACK, &[]);
+        c.text(&label(map.x.1[ix]), xp, bot + 9.0, Font::Small, BLACK, HAlign::Center, VAlign::Top);
+    }
+    let mut widest = 0;
+    for iy in (0..ny).step_by(ny.div_ceil(12)) {
+        let yp = snap(bot - (iy as f64 + 0.5) * ch);
+        let s = label(map.y.1[iy]);
+        widest = widest.max(Canvas::text_size(&s, Font::Small).0);
+        c.polyline(&[(l - 6.0, yp), (l, yp)], 1.0, BLACK, &[]);
+        c.text(&s, l - 9.0, yp, Font::Small, BLACK, HAlign::Right, VAlign::Middle);
+    }
+    c.text(map.x.0, 0.5 * (l + r), bot + 34.0, Font::Normal, BLACK, HAlign::Center, VAlign::Top);
+    c.text_up(map.y.0, (l - 9.0 - widest as f64 - 18.0).max(14.0), 0.5 * (top + bot), Font::Normal, BLACK);
+    // The colour bar and its ticks.
+    let (bl, br) = (r + 40.0, r + 64.0);
+    let steps = 200;
+    for s in 0..steps {
+        let (y0, y1) = (bot - (s + 1) as f64 * (bot - top) / steps as f64, bot - s as f64 * (bot - top) / steps as f64);
+        c.fill_rect(bl, y0, br, y1, viridis((s as f64 + 0.5) / steps as f64));
+    }
+    c.rect(snap(bl), snap(top), snap(br), snap(bot), BLACK);
+    for v in ticks(vlo, vhi, vstep) {
+        let yp = snap(bot - (v - vlo) / (vhi - vlo) * (bot - top));
+        c.polyline(&[(br, yp), (br + 5.0, yp)], 1.0, BLACK, &[]);
+        c.text(&tick_label(v, vstep, vdec), br + 8.0, yp, Font::Small, BLACK, HAlign::Left, VAlign::Middle);
+    }
+    c.text_up(map.value_label, br + 78.0, 0.5 * (top + bot), Font::Normal, BLACK);
+    let key = "hatched: a limit exceeded   grey: no lift (unreachable)   red line: where the limits are reached";
+    c.text(key, 0.5 * (l + r), bot + 64.0, Font::Small, SUBTLE, HAlign::Center, VAlign::Top);
+    c.to_png()
+}
