@@ -24,6 +24,9 @@ export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target/python}"
 "$PY" -m pip install --quiet "maturin>=1.9,<2" numpy pytest
 # The reference implementation of TOPP-RA (test-only: tests/python/test_retime.py).
 "$PY" -m pip install --quiet "toppra==0.6.10"
+# m16ib.distributed's test on a LocalCluster of two worker processes (the `dask` extra;
+# about 15 MB of pure-Python wheels).
+"$PY" -m pip install --quiet "dask[distributed]==2026.11.0"
 # Optional reference: M16IB_PINOCCHIO=1 also installs Pinocchio (the `pin` wheel, ~500 MB
 # with its dependencies) for the tests that compare against it; they skip without it.
 if [ "${M16IB_PINOCCHIO:-0}" = 1 ]; then

@@ -21,6 +21,7 @@ mod options;
 mod payload;
 mod retime;
 mod robot;
+mod sweep;
 mod trajectory;
 
 create_exception!(
@@ -61,6 +62,8 @@ fn m16ib_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trajectory::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory::dynamics, m)?)?;
     m.add_function(wrap_pyfunction!(retime::retime, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_grid, m)?)?;
     m.add("IkError", py.get_type::<IkError>())?;
     m.add("REPORT_Q0", m16ib_core::presets::m16ib::REPORT_Q0)?;
     let qf = m16ib_core::presets::m16ib::report_orientation();

@@ -31,6 +31,8 @@ from ._m16ib import (
     retime,
     simulate,
 )
+from ._envelope import SweepResult, sweep, sweep_grid
+from . import distributed
 
 __all__ = [
     "PARALLEL_THRESHOLD",
@@ -49,4 +51,8 @@ __all__ = [
     "read_trj",
     "retime",
     "simulate",
+    "SweepResult",
+    "sweep",
+    "sweep_grid",
+    "distributed",
 ]
