@@ -131,5 +131,58 @@ fn benches(c: &mut Criterion) {
     });
 }
 
-criterion_group!(m16ib, benches);
+/// `m16ib sweep` per grid point against one in-process `lift` of the same point (the report's
+/// lift: 251 samples, exact rates), on 1 and 2 threads, beside a trivial two-thread control
+/// kernel that shows what the machine's two vCPUs gave in the same run.
+fn sweep_benches(c: &mut Criterion) {
+    use m16ib_core::sweep::{sweep, Axis, SweepSpec, Times};
+    // 16 points of the report's lift, the payload 2 kg … 2.15 kg (each point a full lift).
+    let masses: Vec<f64> = (0..16).map(|k| 2.0 + 0.01 * k as f64).collect();
+    let robots: Vec<Robot> = masses.iter().map(|&m| Robot::m16ib(m)).collect();
+    let spec = |threads| SweepSpec {
+        mass: Axis(masses.clone()),
+        height: Axis(vec![0.2]),
+        time: Times::Fixed(Axis(vec![10.0])),
+        lift: LiftSpec::default(),
+        limits: Limits::from_robot(&robots[0]),
+        drives: None,
+        dwell: 0.0,
+        threads,
+    };
+    let mut group = c.benchmark_group("sweep (per grid point: the report's lift)");
+    group.throughput(criterion::Throughput::Elements(1));
+    let (robot, lift_spec) = (&robots[0], LiftSpec::default());
+    group.bench_function("lift (one point in process, the reference)", |b| {
+        b.iter(|| lift(robot, black_box(&lift_spec)).unwrap())
+    });
+    group.throughput(criterion::Throughput::Elements(masses.len() as u64));
+    for threads in [1, 2] {
+        let s = spec(threads);
+        group.bench_function(format!("sweep, 16 points, {threads} thread(s)"), |b| {
+            b.iter(|| sweep(&robots, black_box(&s), 0..16, &mut |_| false).unwrap())
+        });
+    }
+    // The control: 16 × 1 M steps of an integer recurrence, shared out over the threads as
+    // the sweep shares its points (no memory traffic, nothing to wait for).
+    let kernel = |steps: u64| {
+        let mut x = black_box(1u64);
+        for _ in 0..steps {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        }
+        x
+    };
+    for threads in [1u64, 2] {
+        group.bench_function(format!("control kernel, 16 units, {threads} thread(s)"), |b| {
+            b.iter(|| {
+                std::thread::scope(|s| {
+                    let handles: Vec<_> = (0..threads).map(|_| s.spawn(move || kernel(16_000_000 / threads))).collect();
+                    handles.into_iter().map(|h| h.join().unwrap_or(0)).fold(0, u64::wrapping_add)
+                })
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(m16ib, benches, sweep_benches);
 criterion_main!(m16ib);

@@ -3,12 +3,14 @@ rows in grid order whatever the threads, unreachable points as rows, and the Das
 to the local one."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import m16ib
 
+ROOT = Path(__file__).resolve().parents[2]
 LIMITS = {"torque_nm": [1000, 300, 200, 100, 100, 100]}
 
 
@@ -81,12 +83,21 @@ def test_to_pandas():
 
 def test_distributed_sweep_on_a_local_cluster_equals_the_local_sweep():
     distributed = pytest.importorskip("dask.distributed", reason="dask[distributed] is not installed")
-    local = m16ib.sweep(mass="0:10:5", height="0.2,3.0", time="1,5,10", limits=LIMITS)
+    grid = dict(mass="0:10:5", height="0.2,3.0", time="1,5,10", limits=LIMITS)
+    local = m16ib.sweep(**grid)
+    robot_file, drives_file = ROOT / "examples/robots/m16ib.json", ROOT / "examples/drives-m16ib-illustrative.json"
+    sized = m16ib.sweep(
+        **grid, robot=m16ib.Robot.from_file(str(robot_file)), drives=m16ib.Drives.from_json(str(drives_file)), dwell=1.0
+    )
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         with distributed.Client(cluster) as client:
-            remote = m16ib.distributed.sweep(
-                client, mass="0:10:5", height="0.2,3.0", time="1,5,10", chunks=5, limits=LIMITS
-            )
-    assert local.keys() == remote.keys()
-    for k in local:
-        np.testing.assert_array_equal(local[k], remote[k])
+            remote = m16ib.distributed.sweep(client, chunks=5, **grid)
+            # Robot and drives files, opened on each worker.
+            remote_sized = m16ib.distributed.sweep(client, **grid, robot=robot_file, drives=str(drives_file), dwell=1.0)
+            with pytest.raises(TypeError, match="path"):
+                m16ib.distributed.sweep(client, **grid, drives=m16ib.Drives.from_json(str(drives_file)))
+    for a, b in [(local, remote), (sized, remote_sized)]:
+        assert a.keys() == b.keys()
+        for k in a:
+            np.testing.assert_array_equal(a[k], b[k])
+    assert "rms_tau_motor2" in remote_sized and remote_sized.rows == 18

@@ -110,7 +110,7 @@ pub fn shortest_lift(
             ));
         }
         doublings += 1;
-        if doublings > 40 {
+        if doublings > 40 || hi * 2.0 > crate::consts::MAX_DURATION {
             let b = worst(&at_hi.1, 1.0).map(|b| format!("joint {} {}", b.joint, b.quantity)).unwrap_or_default();
             return Err(Error::invalid(
                 "time",

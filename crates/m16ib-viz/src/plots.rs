@@ -747,7 +747,7 @@ pub fn heat_map_png(map: &HeatMap) -> Result<Vec<u8>> {
         c.text(&tick_label(v, vstep, vdec), br + 8.0, yp, Font::Small, BLACK, HAlign::Left, VAlign::Middle);
     }
     c.text_up(map.value_label, br + 78.0, 0.5 * (top + bot), Font::Normal, BLACK);
-    let key = "hatched: a limit exceeded   grey: no lift (unreachable)   red line: where the limits are reached";
+    let key = "hatched: a limit exceeded   grey: no lift (unreachable, or no duration)   red line: where the limits are reached";
     c.text(key, 0.5 * (l + r), bot + 64.0, Font::Small, SUBTLE, HAlign::Center, VAlign::Top);
     c.to_png()
 }

@@ -374,3 +374,31 @@ def retime(
     """The fastest motion along traj's path (TOPP-RA; natural cubic spline at chord-length knots), rest to rest,
     under the speed, acceleration and torque limits (limits: a dict of the limits file's keys or a path) and the
     motors' speed and peak torque; sampled uniformly at dt (default traj.dt) or less. ValueError names what fails."""
+
+Spec = Union[str, float, Sequence[float], F64Array]
+
+def sweep(
+    mass: Spec,
+    height: Spec,
+    time: Union[Spec, Literal["min"]],
+    *,
+    dt: float | None = None,
+    start: ArrayLike | None = None,
+    direction: ArrayLike | None = None,
+    orientation: ArrayLike | None = None,
+    q0: ArrayLike | None = None,
+    rates: Rates | None = None,
+    robot: Robot | None = None,
+    drives: Drives | None = None,
+    limits: dict | PathLike | None = None,
+    dwell: float = 0.0,
+    jobs: int | None = None,
+    rows: Tuple[int, int] | None = None,
+    **options: float | int | Task,
+) -> dict:
+    """`lift` at every point of mass × height × time (time fastest), as `m16ib sweep`, with the GIL released:
+    a dict of the CSV's columns (float arrays, `feasible` bool, `binding` and `reason` lists of str). The
+    package's `m16ib.sweep` returns them as a `SweepResult` of numpy arrays."""
+
+def sweep_grid(mass: Spec, height: Spec, time: Union[Spec, Literal["min"]]) -> Tuple[F64Array, F64Array, Union[F64Array, str]]:
+    """The grid's axes as `sweep` reads them (`time` the string "min" for the shortest duration)."""

@@ -12,16 +12,30 @@ extra: ``pip install "./crates/m16ib-py[dask]"``) and the m16ib wheel on every w
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 import numpy as np
 
+from . import _m16ib
 from ._envelope import SweepResult, sweep as _local_sweep, sweep_grid
+
+
+def _opened(options: dict) -> dict:
+    """The options with `robot` and `drives` given as paths opened here (on the worker)."""
+    out = dict(options)
+    robot, drives = out.get("robot"), out.get("drives")
+    if isinstance(robot, (str, os.PathLike)):
+        path = os.fspath(robot)
+        out["robot"] = _m16ib.Robot.from_file(path) if path.lower().endswith(".json") else _m16ib.Robot.from_urdf(path)
+    if isinstance(drives, (str, os.PathLike)):
+        out["drives"] = _m16ib.Drives.from_json(drives)
+    return out
 
 
 def _chunk(mass, height, time, start: int, stop: int, options: dict) -> dict:
     """One task: the grid points start … stop − 1 on this worker."""
-    return dict(_local_sweep(mass, height, time, rows=(start, stop), **options))
+    return dict(_local_sweep(mass, height, time, rows=(start, stop), **_opened(options)))
 
 
 def sweep(client: Any, mass, height, time, chunks: int | None = None, **lift_options) -> SweepResult:
@@ -33,7 +47,9 @@ def sweep(client: Any, mass, height, time, chunks: int | None = None, **lift_opt
         chunks: how many tasks the grid is split into (at most one per grid point). Default:
             four per worker thread of the cluster.
         **lift_options: as for :func:`m16ib.sweep`; ``jobs`` (threads per task) defaults to 1,
-            Dask's workers and threads giving the parallelism.
+            Dask's workers and threads giving the parallelism. ``robot`` and ``drives`` go to the
+            workers as paths (a URDF or a DH robot file ``.json``; a drives file), which every
+            worker opens; ``limits`` as a dict or a path.
 
     Returns:
         A :class:`m16ib.SweepResult`, equal to the local sweep's.
@@ -47,6 +63,9 @@ def sweep(client: Any, mass, height, time, chunks: int | None = None, **lift_opt
         raise ValueError(f"chunks: expected a whole number ≥ 1, got {chunks!r}")
     options = dict(lift_options)
     options.setdefault("jobs", 1)
+    for name in ("robot", "drives"):
+        if options.get(name) is not None and not isinstance(options[name], (str, os.PathLike)):
+            raise TypeError(f"{name}: give m16ib.distributed.sweep a path (every worker opens it), not an object")
     chunks = max(1, min(int(chunks), n))
     bounds = [round(k * n / chunks) for k in range(chunks + 1)]
     # The axes travel as arrays (the time axis as "min"), so that every worker reads one grid.
@@ -58,5 +77,5 @@ def sweep(client: Any, mass, height, time, chunks: int | None = None, **lift_opt
     ]
     parts = client.gather(futures)
     if not parts:
-        return _local_sweep(list(m), list(h), t_arg, rows=(0, 0), **options)
+        return _local_sweep(list(m), list(h), t_arg, rows=(0, 0), **_opened(options))
     return SweepResult({k: np.concatenate([np.asarray(p[k]) for p in parts]) for k in parts[0]})
