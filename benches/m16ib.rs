@@ -162,12 +162,13 @@ fn sweep_benches(c: &mut Criterion) {
             b.iter(|| sweep(&robots, black_box(&s), 0..16, &mut |_| false).unwrap())
         });
     }
-    // The control: 16 × 1 M steps of an integer recurrence, shared out over the threads as
-    // the sweep shares its points (no memory traffic, nothing to wait for).
+    // The control: 16 units of 500 000 steps of an integer recurrence (each step through
+    // black_box, so that none is folded away; about as long as the 16 lifts), shared out over
+    // the threads as the sweep shares its points, with nothing to share or wait for.
     let kernel = |steps: u64| {
-        let mut x = black_box(1u64);
+        let mut x = 1u64;
         for _ in 0..steps {
-            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            x = black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407));
         }
         x
     };
@@ -175,7 +176,7 @@ fn sweep_benches(c: &mut Criterion) {
         group.bench_function(format!("control kernel, 16 units, {threads} thread(s)"), |b| {
             b.iter(|| {
                 std::thread::scope(|s| {
-                    let handles: Vec<_> = (0..threads).map(|_| s.spawn(move || kernel(16_000_000 / threads))).collect();
+                    let handles: Vec<_> = (0..threads).map(|_| s.spawn(move || kernel(16 * 500_000 / threads))).collect();
                     handles.into_iter().map(|h| h.join().unwrap_or(0)).fold(0, u64::wrapping_add)
                 })
             })

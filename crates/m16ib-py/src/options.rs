@@ -4,12 +4,14 @@
 
 use m16ib_core::dynamics::SampleRates;
 use m16ib_core::ik::{IkOptions, TaskSelection};
+use m16ib_core::lift::LiftSpec;
+use m16ib_core::path::LinePath;
 use m16ib_core::rates::RateMethod;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyString};
 
-use crate::arrays::value_error;
+use crate::arrays::{matrix3, value_error, vector3, vector6};
 
 /// The IK keyword arguments, in the order of [`IkOptions`]'s fields.
 pub const IK_OPTIONS: [&str; 7] = [
@@ -141,4 +143,43 @@ pub fn ik_options(kwargs: Option<&Bound<'_, PyDict>>, function: &str, allowed: &
     }
     o.validate().map_err(crate::core_error)?;
     Ok(o)
+}
+
+/// The task keyword arguments of `lift` and `sweep` (dt, start, direction, orientation, q0,
+/// rates and the IK options) over [`LiftSpec::default`]; `function` names the caller in the
+/// `TypeError` for an unknown keyword.
+#[allow(clippy::too_many_arguments, reason = "the Python keyword arguments, one per option")]
+pub fn lift_spec(
+    dt: Option<&Bound<'_, PyAny>>,
+    start: Option<&Bound<'_, PyAny>>,
+    direction: Option<&Bound<'_, PyAny>>,
+    orientation: Option<&Bound<'_, PyAny>>,
+    q0: Option<&Bound<'_, PyAny>>,
+    rates: Option<&Bound<'_, PyAny>>,
+    options: Option<&Bound<'_, PyDict>>,
+    function: &str,
+) -> PyResult<LiftSpec> {
+    let mut spec = LiftSpec::default();
+    if let Some(d) = dt {
+        spec.path.dt = real(d, "dt")?;
+    }
+    if let Some(s) = start {
+        spec.path.start = vector3(s, "start")?;
+    }
+    if let Some(d) = direction {
+        // Normalised, as the CLI's --direction.
+        let d = vector3(d, "direction")?;
+        spec.path.direction = LinePath::unit_direction(d.into()).map_err(crate::core_error)?;
+    }
+    if let Some(o) = orientation {
+        spec.path.orientation = matrix3(o, "orientation")?;
+    }
+    if let Some(q) = q0 {
+        spec.q0 = vector6(q, "q0")?;
+    }
+    if let Some(r) = rates {
+        spec.rates = rate_method(r)?;
+    }
+    spec.ik = ik_options(options, function, &[])?;
+    Ok(spec)
 }

@@ -2,18 +2,16 @@
 //! the GIL released, its table as columns; and `sweep_grid`, the grid's axes as the sweep reads
 //! them (for `m16ib.distributed`).
 
-use m16ib_core::lift::LiftSpec;
-use m16ib_core::path::LinePath;
 use m16ib_core::sweep::{self as core, Axis, Cell, SweepSpec, Times};
 use m16ib_core::{presets, Error, Payload, Robot};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 
-use crate::arrays::{matrix3, value_error, vector3, vector6};
+use crate::arrays::value_error;
 use crate::core_error;
 use crate::drives::PyDrives;
-use crate::options::{ik_options, rate_method, real};
+use crate::options::{lift_spec, real};
 use crate::robot::PyRobot;
 
 /// A grid axis: a SPEC string (`"a,b,c"`, `"start:stop:step"`), one number, or a sequence of
@@ -105,26 +103,7 @@ pub fn sweep<'py>(
     rows: Option<(usize, usize)>,
     options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut lift = LiftSpec::default();
-    if let Some(d) = dt {
-        lift.path.dt = real(d, "dt")?;
-    }
-    if let Some(s) = start {
-        lift.path.start = vector3(s, "start")?;
-    }
-    if let Some(d) = direction {
-        lift.path.direction = LinePath::unit_direction(vector3(d, "direction")?.into()).map_err(core_error)?;
-    }
-    if let Some(o) = orientation {
-        lift.path.orientation = matrix3(o, "orientation")?;
-    }
-    if let Some(q) = q0 {
-        lift.q0 = vector6(q, "q0")?;
-    }
-    if let Some(r) = rates {
-        lift.rates = rate_method(r)?;
-    }
-    lift.ik = ik_options(options, "sweep", &[])?;
+    let lift = lift_spec(dt, start, direction, orientation, q0, rates, options, "sweep")?;
     let mass = axis(mass, "mass")?;
     // One robot per mass, as `lift(mass=…, robot=…)` builds it.
     let robots = mass

@@ -24,7 +24,7 @@ use pyo3::types::{PyBool, PyDict};
 use crate::arrays::{matrix3, new_array, rows_n6, shaped, value_error, vector3, vector6};
 use crate::core_error;
 use crate::drives::PyDrives;
-use crate::options::{ik_options, rate_method, real, sample_rates};
+use crate::options::{lift_spec, real, sample_rates};
 use crate::robot::PyRobot;
 
 /// The payload (kg) of the default robot: `lift`'s default mass, the CLI's `--mass`.
@@ -439,7 +439,7 @@ pub fn lift(
     limits: Option<&Bound<'_, PyAny>>,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyTrajectory> {
-    let mut spec = LiftSpec::default();
+    let mut spec = lift_spec(dt, start, direction, orientation, q0, rates, options, "lift")?;
     let shortest = time.is_some_and(|t| t.extract::<String>().is_ok_and(|s| s == "min"));
     let time = if shortest { None } else { time };
     let mass = mass.map(|m| real(m, "mass")).transpose()?.unwrap_or(2.0);
@@ -449,27 +449,6 @@ pub fn lift(
     if let Some(t) = time {
         spec.path.duration = real(t, "time")?;
     }
-    if let Some(d) = dt {
-        spec.path.dt = real(d, "dt")?;
-    }
-    if let Some(s) = start {
-        spec.path.start = vector3(s, "start")?;
-    }
-    if let Some(d) = direction {
-        // Normalised, as the CLI's --direction.
-        let d = vector3(d, "direction")?;
-        spec.path.direction = LinePath::unit_direction(d.into()).map_err(core_error)?;
-    }
-    if let Some(o) = orientation {
-        spec.path.orientation = matrix3(o, "orientation")?;
-    }
-    if let Some(q) = q0 {
-        spec.q0 = vector6(q, "q0")?;
-    }
-    if let Some(r) = rates {
-        spec.rates = rate_method(r)?;
-    }
-    spec.ik = ik_options(options, "lift", &[])?;
     let robot = match &robot {
         None => (m16ib_core::presets::default_preset().robot)(Payload::point(mass).map_err(core_error)?),
         // The payload the robot carries plus the point mass at O_7.
