@@ -156,6 +156,10 @@ fn sweep_benches(c: &mut Criterion) {
         b.iter(|| lift(robot, black_box(&lift_spec)).unwrap())
     });
     group.throughput(criterion::Throughput::Elements(masses.len() as u64));
+    // The same 16 points as plain lifts in a loop: the reference at the sweep's own length.
+    group.bench_function("lift, the 16 points in a loop (the reference)", |b| {
+        b.iter(|| robots.iter().map(|r| lift(r, black_box(&lift_spec)).unwrap().len()).sum::<usize>())
+    });
     for threads in [1, 2] {
         let s = spec(threads);
         group.bench_function(format!("sweep, 16 points, {threads} thread(s)"), |b| {
@@ -176,7 +180,8 @@ fn sweep_benches(c: &mut Criterion) {
         group.bench_function(format!("control kernel, 16 units, {threads} thread(s)"), |b| {
             b.iter(|| {
                 std::thread::scope(|s| {
-                    let handles: Vec<_> = (0..threads).map(|_| s.spawn(move || kernel(16 * 500_000 / threads))).collect();
+                    let handles: Vec<_> =
+                        (0..threads).map(|_| s.spawn(move || kernel(16 * 500_000 / threads))).collect();
                     handles.into_iter().map(|h| h.join().unwrap_or(0)).fold(0, u64::wrapping_add)
                 })
             })

@@ -186,9 +186,7 @@ impl Motors {
         let mut exceeded = Vec::new();
         let joints = std::array::from_fn(|i| {
             let tau = |k: usize| traj.tau_motor[k][i];
-            // ∫ τ_m² dt by the trapezoid rule.
-            let energy: f64 =
-                (1..n).map(|k| 0.5 * (traj.t[k] - traj.t[k - 1]) * (tau(k) * tau(k) + tau(k - 1) * tau(k - 1))).sum();
+            let energy = square_integral(&traj.t, tau);
             let rms_motion = if duration > 0.0 { (energy / duration).sqrt() } else { tau(0).abs() };
             let cycle = duration + dwell;
             let rms_cycle =
@@ -215,6 +213,12 @@ impl Motors {
         });
         Ok(Motors { dwell, joints, exceeded })
     }
+}
+
+/// ∫ f² dt over the samples t_k (f(k) at t_k) by the trapezoid rule: the RMS of f over the
+/// motion is √(∫ f² dt / (t_N − t_0)).
+pub fn square_integral(t: &[f64], f: impl Fn(usize) -> f64) -> f64 {
+    (1..t.len()).map(|k| 0.5 * (t[k] - t[k - 1]) * (f(k) * f(k) + f(k - 1) * f(k - 1))).sum()
 }
 
 fn peak(traj: &Trajectory, f: impl Fn(usize) -> f64, larger: impl Fn(f64, f64) -> bool) -> Peak {

@@ -47,7 +47,7 @@ use crate::lift::{lift, LiftSpec};
 use crate::limits::{Limits, Quantity};
 use crate::min_time::{shortest_lift, Binding};
 use crate::robot::Robot;
-use crate::summary::Summary;
+use crate::summary::{square_integral, Summary};
 use crate::trajectory::Trajectory;
 
 /// Most grid points of one sweep (about 300 bytes of CSV each).
@@ -513,15 +513,12 @@ fn evaluate(robot: &Robot, spec: &SweepSpec, mass: f64, height: f64, time: Optio
 
 /// The figures of a judged lift.
 fn figures(traj: &Trajectory, s: &Summary) -> Figures {
-    let n = traj.len();
     let duration = s.duration;
     let rms_tau = std::array::from_fn(|i| {
         let tau = |k: usize| traj.tau[k][i];
-        // ∫ τ² dt by the trapezoid rule, as the motors' RMS.
-        let energy: f64 =
-            (1..n).map(|k| 0.5 * (traj.t[k] - traj.t[k - 1]) * (tau(k) * tau(k) + tau(k - 1) * tau(k - 1))).sum();
+        // As the motors' RMS.
         if duration > 0.0 {
-            (energy / duration).sqrt()
+            (square_integral(&traj.t, tau) / duration).sqrt()
         } else {
             tau(0).abs()
         }

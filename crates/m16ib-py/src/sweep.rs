@@ -40,6 +40,9 @@ fn times(obj: &Bound<'_, PyAny>) -> PyResult<Times> {
     axis(obj, "time").map(Times::Fixed)
 }
 
+/// The grid's axes: mass and height arrays, and the time array or the string "min".
+type Grid<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyAny>);
+
 /// The axes of a sweep's grid as `sweep` reads them: `(mass, height, time)`, each a float
 /// array, `time` the string `"min"` for the shortest duration.
 #[pyfunction]
@@ -48,7 +51,7 @@ pub fn sweep_grid<'py>(
     mass: &Bound<'py, PyAny>,
     height: &Bound<'py, PyAny>,
     time: &Bound<'py, PyAny>,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyAny>)> {
+) -> PyResult<Grid<'py>> {
     let (m, h) = (axis(mass, "mass")?, axis(height, "height")?);
     let t = match times(time)? {
         Times::Fixed(a) => PyArray1::from_vec(py, a.0).into_any(),

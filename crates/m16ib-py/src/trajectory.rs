@@ -6,9 +6,7 @@ use std::path::PathBuf;
 
 use m16ib_core::drives::Drives;
 use m16ib_core::dynamics::{read_trajectory, SampleRates};
-use m16ib_core::lift::LiftSpec;
 use m16ib_core::limits::Limits;
-use m16ib_core::path::LinePath;
 use m16ib_core::simulate::{Gains, SimOptions, DEFAULT_BANDWIDTH_HZ, DEFAULT_SUBSTEPS};
 use m16ib_core::summary::Summary;
 use m16ib_core::summary_json;
@@ -21,7 +19,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
-use crate::arrays::{matrix3, new_array, rows_n6, shaped, value_error, vector3, vector6};
+use crate::arrays::{new_array, rows_n6, shaped, value_error};
 use crate::core_error;
 use crate::drives::PyDrives;
 use crate::options::{lift_spec, real, sample_rates};
