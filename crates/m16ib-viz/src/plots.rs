@@ -681,7 +681,16 @@ pub fn heat_map_png(map: &HeatMap) -> Result<Vec<u8>> {
         .iter()
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-    let (vlo, vhi, vstep, vdec) = if lo <= hi { value_axis(lo, hi, 6.0) } else { (0.0, 1.0, 0.2, 1) };
+    // The colours span the values exactly (the lowest value is the scale's first colour).
+    let (vlo, vhi) = match lo.partial_cmp(&hi) {
+        Some(std::cmp::Ordering::Less) => (lo, hi),
+        Some(_) => {
+            let (a, b, _, _) = value_axis(lo, hi, 6.0); // one value: ±10 % around it
+            (a, b)
+        }
+        None => (0.0, 1.0),
+    };
+    let (vstep, vdec) = nice_step(vhi - vlo, 6.0);
     let grey: Rgb = [200, 200, 200];
     for iy in 0..ny {
         for ix in 0..nx {

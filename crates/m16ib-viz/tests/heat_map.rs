@@ -52,7 +52,12 @@ fn cells_show_value_feasibility_and_failures() {
         (cx - 60..cx + 60).flat_map(move |x| (cy - 60..cy + 60).map(move |y| (x, y)))
     };
     // viridis(0) = #440154 and viridis(1) = #fde725 (matplotlib's ends).
-    assert!(cell(0, 0).all(|(x, y)| near(img.px(x, y), [68, 1, 84], 2)));
+    let bad: Vec<_> = cell(0, 0)
+        .filter(|&(x, y)| !near(img.px(x, y), [68, 1, 84], 2))
+        .take(3)
+        .map(|(x, y)| (x, y, img.px(x, y)))
+        .collect();
+    assert!(bad.is_empty(), "{bad:?}");
     let high: Vec<[u8; 3]> = cell(1, 0).map(|(x, y)| img.px(x, y)).collect();
     assert!(high.iter().any(|&p| near(p, [253, 231, 37], 2)), "the high cell keeps its colour between hatches");
     assert!(high.iter().any(|&p| near(p, [255, 255, 255], 40)), "the infeasible cell is hatched");
