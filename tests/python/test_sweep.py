@@ -71,6 +71,8 @@ def test_bad_arguments_name_themselves():
         m16ib.sweep(mass=2, height="a,b", time=10)
     with pytest.raises(ValueError, match="dt"):
         m16ib.sweep(mass=2, height=0.2, time=0.5)
+    with pytest.raises(ValueError, match="time"):
+        m16ib.sweep(mass=2, height=0.2, time=[])
     with pytest.raises(ValueError, match="rows"):
         m16ib.sweep(mass=2, height=0.2, time=10, rows=(0, 5))
 

@@ -207,8 +207,8 @@ impl SweepSpec {
     /// Refuses, naming the parameter, an empty or too large grid, and heights and durations
     /// the lift refuses at every mass ([`crate::path::LinePath::validate`]).
     pub fn validate(&self) -> Result<()> {
-        for (name, axis) in [("mass", &self.mass), ("height", &self.height)] {
-            if axis.0.is_empty() {
+        for (name, n) in [("mass", self.mass.0.len()), ("height", self.height.0.len()), ("time", self.time.len())] {
+            if n == 0 {
                 return Err(Error::invalid(name, "", "needs at least one value"));
             }
         }
