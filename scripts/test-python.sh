@@ -27,6 +27,8 @@ export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target/python}"
 # m16ib.distributed's test on a LocalCluster of two worker processes (the `dask` extra;
 # about 15 MB of pure-Python wheels).
 "$PY" -m pip install --quiet "dask[distributed]==2026.11.0"
+# Sweep.to_pandas()'s test (pandas is optional for users: to_pandas() needs it).
+"$PY" -m pip install --quiet "pandas==3.1.2"
 # Optional reference: M16IB_PINOCCHIO=1 also installs Pinocchio (the `pin` wheel, ~500 MB
 # with its dependencies) for the tests that compare against it; they skip without it.
 if [ "${M16IB_PINOCCHIO:-0}" = 1 ]; then
