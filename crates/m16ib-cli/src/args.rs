@@ -257,19 +257,10 @@ pub struct UrdfArgs {
     pub output: Option<PathBuf>,
 }
 
+/// The straight-line task's sampling, start, direction and IK start guess (`lift` and `sweep`).
 #[derive(Debug, Args)]
-#[command(allow_negative_numbers = true)]
-pub struct LiftArgs {
-    #[command(flatten)]
-    pub robot: RobotArgs,
-    /// Distance travelled (m).
-    #[arg(long, value_name = "M", default_value_t = 0.2, value_parser = finite_f64, allow_hyphen_values = true)]
-    pub height: f64,
-    /// Duration of the motion (s), or `min`: the shortest for which every limit in force holds
-    /// (the sample count stays --time's default over --dt: 10 s / 0.04 s = 250 intervals).
-    #[arg(long, value_name = "S|min", default_value = "10", value_parser = duration, allow_hyphen_values = true)]
-    pub time: Duration,
-    /// Sample period (s); must divide --time into whole steps.
+pub struct PathArgs {
+    /// Sample period (s); must divide --time (every --time of a sweep) into whole steps.
     #[arg(long, value_name = "S", default_value_t = 0.04, value_parser = finite_f64, allow_hyphen_values = true)]
     pub dt: f64,
     /// Start point of the flange origin in the base frame (m) [default: the robot's task; for
@@ -283,6 +274,22 @@ pub struct LiftArgs {
     /// for the built-in model (give your own for a URDF robot).
     #[arg(long, value_name = "Q1,…,Q6", value_parser = vec6, allow_hyphen_values = true)]
     pub q0: Option<[f64; 6]>,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct LiftArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Distance travelled (m).
+    #[arg(long, value_name = "M", default_value_t = 0.2, value_parser = finite_f64, allow_hyphen_values = true)]
+    pub height: f64,
+    /// Duration of the motion (s), or `min`: the shortest for which every limit in force holds
+    /// (the sample count stays --time's default over --dt: 10 s / 0.04 s = 250 intervals).
+    #[arg(long, value_name = "S|min", default_value = "10", value_parser = duration, allow_hyphen_values = true)]
+    pub time: Duration,
+    #[command(flatten)]
+    pub path: PathArgs,
     /// The first path point's branch: a FANUC configuration ("N U T", or with the J1, J4, J6
     /// turn numbers "N U T, 0, 0, 0") solved in closed form, or `nearest`: the reach loop from
     /// --q0.
@@ -322,18 +329,8 @@ pub struct SweepArgs {
     /// payload and height (as `lift --time min`).
     #[arg(long, value_name = "SPEC|min", allow_hyphen_values = true)]
     pub time: String,
-    /// Sample period (s); must divide every --time into whole steps.
-    #[arg(long, value_name = "S", default_value_t = 0.04, value_parser = finite_f64, allow_hyphen_values = true)]
-    pub dt: f64,
-    /// Start point of the flange origin in the base frame (m) [default: the robot's task].
-    #[arg(long, value_name = "X,Y,Z", value_parser = vec3, allow_hyphen_values = true)]
-    pub start: Option<[f64; 3]>,
-    /// Direction of motion in the base frame (normalised).
-    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,1", value_parser = vec3, allow_hyphen_values = true)]
-    pub direction: [f64; 3],
-    /// IK start guess for the first path point (rad) [default: the robot's task].
-    #[arg(long, value_name = "Q1,…,Q6", value_parser = vec6, allow_hyphen_values = true)]
-    pub q0: Option<[f64; 6]>,
+    #[command(flatten)]
+    pub path: PathArgs,
     /// The robot, as for `lift --robot`.
     #[arg(long = "robot", value_name = "FILE.urdf|FILE.json|NAME")]
     pub urdf: Option<PathBuf>,

@@ -30,7 +30,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     // The task's defaults come from the robot's preset; a URDF robot gets the default preset's
     // (the report's) unless --start and --q0 say otherwise.
     let task = preset.unwrap_or_else(presets::default_preset);
-    let start = a.start.map_or(task.lift_start, Vector3::from);
+    let start = a.path.start.map_or(task.lift_start, Vector3::from);
     // --time min: the search's first guess and sample count are the defaults' (10 s, 10 s / --dt).
     let (time, shortest) = match a.time {
         Duration::Fixed(t) => (t, false),
@@ -40,17 +40,17 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         path: LinePath {
             start,
             orientation: task.lift_orientation,
-            direction: LinePath::unit_direction(a.direction)?,
+            direction: LinePath::unit_direction(a.path.direction)?,
             height: a.height,
             duration: time,
-            dt: a.dt,
+            dt: a.path.dt,
         },
         rates: match a.rates {
             Rates::Exact => RateMethod::Exact,
             Rates::FiniteDifference => RateMethod::FiniteDifference,
             Rates::FiniteDifferenceFiltered => RateMethod::FiniteDifferenceFiltered,
         },
-        q0: Vector6::from(a.q0.unwrap_or(task.lift_q0)),
+        q0: Vector6::from(a.path.q0.unwrap_or(task.lift_q0)),
         ..LiftSpec::default()
     };
     if a.config != "nearest" {
@@ -73,7 +73,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         );
         found.traj
     } else if a.profile == Profile::Optimal {
-        let rspec = RetimeSpec { grid: None, dt: a.dt };
+        let rspec = RetimeSpec { grid: None, dt: a.path.dt };
         let r = retime_line(&robot, &spec, &limits, drives.as_ref(), &rspec)?;
         let duration = r.profile.duration() * r.slowdown;
         say!(

@@ -68,14 +68,14 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
     let limits = verdict::load(&LimitsArgs { limits: a.limits.clone(), strict: false }, &robots[0])?;
     let drives = verdict::load_drives(&a.drives)?;
     let task = preset.unwrap_or_else(presets::default_preset);
-    let mut lift = LiftSpec { q0: Vector6::from(a.q0.unwrap_or(task.lift_q0)), ..LiftSpec::default() };
+    let mut lift = LiftSpec { q0: Vector6::from(a.path.q0.unwrap_or(task.lift_q0)), ..LiftSpec::default() };
     lift.path = LinePath {
-        start: a.start.map_or(task.lift_start, Vector3::from),
+        start: a.path.start.map_or(task.lift_start, Vector3::from),
         orientation: task.lift_orientation,
-        direction: LinePath::unit_direction(a.direction)?,
+        direction: LinePath::unit_direction(a.path.direction)?,
         height: 0.0,
         duration: DEFAULT_TIME,
-        dt: a.dt,
+        dt: a.path.dt,
     };
     let spec = SweepSpec {
         mass,
