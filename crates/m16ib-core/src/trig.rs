@@ -117,10 +117,14 @@ const PI: (f64, f64) = (std::f64::consts::PI, 1.224_646_799_147_353_2e-16);
 #[inline(always)]
 pub fn atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
-    if !(ax < 1e300 && ay < 1e300) || (ax == 0.0 && ay == 0.0) {
+    // One test for a NaN, an infinity, a huge argument or both zero (the sum of two
+    // values below 1e300 cannot overflow).
+    let sum = ax + ay;
+    if !(sum < 1e300) || sum == 0.0 {
         return y.atan2(x);
     }
-    let (a, b) = (ax.min(ay), ax.max(ay));
+    let steep = ay > ax;
+    let (a, b) = if steep { (ax, ay) } else { (ay, ax) };
     let reduced = a > TAN_PI_8 * b;
     let z = if reduced { a - b } else { a } / if reduced { a + b } else { b };
     const Q: [f64; 10] = [
@@ -144,7 +148,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     // r = atan(a/b) ∈ [0, π/4].
     let (k, k_lo) = if reduced { PI_4 } else { (0.0, 0.0) };
     let r = k + (p + k_lo);
-    let r = if ay > ax { (PI_2.0 - r) + PI_2.1 } else { r };
+    let r = if steep { (PI_2.0 - r) + PI_2.1 } else { r };
     let r = if x < 0.0 { (PI.0 - r) + PI.1 } else { r };
     r.copysign(y)
 }
