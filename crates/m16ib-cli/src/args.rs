@@ -1,5 +1,6 @@
 //! Command-line arguments.
 
+use std::net::{SocketAddr, ToSocketAddrs};
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -103,7 +104,7 @@ pub struct RobotArgs {
     pub payload_inertia: Option<[f64; 6]>,
 }
 
-/// `--no-mcap` and `--no-plots`, shared by `lift`, `dynamics` and `simulate`.
+/// `--no-mcap`, `--no-plots` and the live view, shared by `lift`, `dynamics`, `simulate` and `retime`.
 #[derive(Debug, Args)]
 pub struct VisualArgs {
     /// Do not write the Foxglove log and layout (STEM.mcap, STEM.layout.json).
@@ -112,6 +113,24 @@ pub struct VisualArgs {
     /// Do not write the PNG figures in plots/.
     #[arg(long)]
     pub no_plots: bool,
+    /// After writing the outputs, serve the motion live to the Foxglove app (Open connection →
+    /// Foxglove WebSocket) on HOST:PORT (default 127.0.0.1:8765; port 0: any free port), played
+    /// when a viewer subscribes, again and again until Ctrl-C.
+    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, default_missing_value = "127.0.0.1:8765",
+          value_parser = parse_live)]
+    pub live: Option<SocketAddr>,
+    /// With --live: play X times faster than the sample times.
+    #[arg(long, value_name = "X", default_value_t = 1.0, requires = "live")]
+    pub speed: f64,
+    /// With --live: exit after one playback.
+    #[arg(long, requires = "live")]
+    pub once: bool,
+}
+
+/// `--live HOST:PORT`: the first address HOST resolves to.
+fn parse_live(s: &str) -> Result<SocketAddr, String> {
+    let mut addresses = s.to_socket_addrs().map_err(|e| format!("not a HOST:PORT address ({e})"))?;
+    addresses.next().ok_or_else(|| format!("{s} resolves to no address"))
 }
 
 /// `--limits` and `--strict`, shared by `lift` and `dynamics`.

@@ -56,7 +56,7 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     );
     say_raw!("{summary}");
     let code = verdict::report(&a.limits, &limits, &summary);
-    outputs::say_written(&written, started, computed, "computing");
+    outputs::say_written(written, &a.visuals, started, computed, "computing")?;
     Ok(code)
 }
 

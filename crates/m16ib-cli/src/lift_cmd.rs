@@ -133,7 +133,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         say!("warning: {} kg is above the {}'s rated payload of {} kg", a.robot.mass, p.title, p.rated_payload_kg);
     }
     say!("IK: at most {} iterations per point", summary.ik_iterations.unwrap_or(0));
-    outputs::say_written(&written, started, computed, "computing");
+    outputs::say_written(written, &a.visuals, started, computed, "computing")?;
     Ok(code)
 }
 

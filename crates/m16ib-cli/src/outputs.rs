@@ -3,6 +3,8 @@
 //! and layout and the figures. All of them are one staged set
 //! ([`m16ib_core::output`]): a failure at any point leaves the earlier outputs
 //! as they were, and removes what this run created (temporaries, folders).
+//! With `--live` the Foxglove server is started before anything is written
+//! (an address it cannot listen on writes nothing) and plays the motion after.
 
 use std::path::{Path, PathBuf};
 
@@ -15,12 +17,28 @@ use m16ib_viz::{Figure, McapOptions};
 use crate::args::VisualArgs;
 use crate::outdir::OutDir;
 
-/// Prints each file written, then the run's time and the share `doing` (computing, simulating) took.
-pub fn say_written(written: &[PathBuf], started: std::time::Instant, computed: std::time::Duration, doing: &str) {
-    for p in written {
+/// What [`write_run`] did: the files it wrote, and the live view it started.
+pub struct Written<'a> {
+    paths: Vec<PathBuf>,
+    live: Option<Live<'a>>,
+}
+
+/// Prints each file written, then the run's time and the share `doing`
+/// (computing, simulating) took; then, with `--live`, serves the motion
+/// (until Ctrl-C, or one playback with `--once`).
+pub fn say_written(
+    written: Written,
+    visuals: &VisualArgs,
+    started: std::time::Instant,
+    computed: std::time::Duration,
+    doing: &str,
+) -> Result<()> {
+    for p in &written.paths {
         say!("wrote {}", p.display());
     }
     say!("took {:.2} ms ({:.2} ms {doing})", started.elapsed().as_secs_f64() * 1e3, computed.as_secs_f64() * 1e3);
+    let Some(live) = written.live else { return Ok(()) };
+    serve(live, visuals)
 }
 
 /// The stem of the input file `path` (given as `--name`) that names a run's outputs.
@@ -45,14 +63,18 @@ pub struct Run<'a> {
 /// Writes `files` (name, bytes) and the visual outputs of `run` named after
 /// `stem` into `dir`; the figures are named `plots/<file>` for a plain run and
 /// `plots/<stem>_<file>` beside a plan.
-pub fn write_run(
+pub fn write_run<'a>(
     dir: &Path,
     stem: &str,
     files: Vec<(String, Vec<u8>)>,
-    run: &Run,
+    run: &Run<'a>,
     visuals: &VisualArgs,
-) -> Result<Vec<PathBuf>> {
+) -> Result<Written<'a>> {
     let (robot, traj) = (run.robot, run.traj);
+    let live = match visuals.live {
+        Some(address) => Some(start_live(address, visuals.speed, run)?),
+        None => None,
+    };
     let mut files = files;
     if !visuals.no_mcap {
         let layout = if run.plan.is_some() { layout_json_with_plan(robot) } else { layout_json(robot) };
@@ -80,8 +102,8 @@ pub fn write_run(
         }
         if !visuals.no_mcap {
             let opts = McapOptions { drives: run.drives.copied(), ..McapOptions::default() };
-            let log = |w: &mut _| m16ib_viz::write_log(w, robot, traj, run.plan, &opts).map(drop);
-            staged.add_with(out.path.join(format!("{stem}.mcap")), log)?;
+            let log = |w| m16ib_viz::write_log(w, robot, traj, run.plan, &opts);
+            staged.add_owned(out.path.join(format!("{stem}.mcap")), log)?;
         }
         if let Some(plots) = &plots {
             for f in &figures {
@@ -90,8 +112,49 @@ pub fn write_run(
         }
         staged.commit()
     })();
-    written.inspect_err(|_| {
+    let paths = written.inspect_err(|_| {
         plots.iter().for_each(OutDir::remove_created);
         out.remove_created()
-    })
+    })?;
+    Ok(Written { paths, live })
+}
+
+#[cfg(feature = "live")]
+type Live<'a> = m16ib_viz::live::Live<'a>;
+
+/// Without the live view built in, `--live` is refused: there is never a server.
+#[cfg(not(feature = "live"))]
+pub struct Live<'a>(std::convert::Infallible, std::marker::PhantomData<&'a ()>);
+
+/// Starts the Foxglove server for `run` on `address`.
+#[cfg(feature = "live")]
+fn start_live<'a>(address: std::net::SocketAddr, speed: f64, run: &Run<'a>) -> Result<Live<'a>> {
+    Live::start(address, speed, run.robot, run.traj, run.plan, run.drives.copied())
+}
+
+#[cfg(not(feature = "live"))]
+fn start_live<'a>(address: std::net::SocketAddr, _speed: f64, _run: &Run<'a>) -> Result<Live<'a>> {
+    Err(Error::invalid("live", address, "this m16ib was built without the live view (cargo feature `live`)"))
+}
+
+/// Plays the motion to every viewer, once with `--once`, else again and again until Ctrl-C.
+#[cfg(feature = "live")]
+fn serve(mut live: Live, visuals: &VisualArgs) -> Result<()> {
+    say!("live: Foxglove WebSocket server on {}", live.address());
+    say!("Open connection → Foxglove WebSocket → {}", live.url());
+    loop {
+        say!("live: waiting for a viewer to subscribe (Ctrl-C to stop)");
+        live.play()?;
+        say!("live: played the motion at {}× its speed", visuals.speed);
+        if visuals.once {
+            live.stop();
+            return Ok(());
+        }
+        std::thread::sleep(std::time::Duration::from_secs(1));
+    }
+}
+
+#[cfg(not(feature = "live"))]
+fn serve(live: Live, _visuals: &VisualArgs) -> Result<()> {
+    match live.0 {}
 }

@@ -57,6 +57,6 @@ pub fn run(a: &RetimeArgs) -> Result<ExitCode> {
     }
     say_raw!("{summary}");
     let code = verdict::report(&a.limits, &limits, &summary);
-    outputs::say_written(&written, started, computed, "computing");
+    outputs::say_written(written, &a.visuals, started, computed, "computing")?;
     Ok(code)
 }

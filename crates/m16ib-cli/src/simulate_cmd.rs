@@ -61,6 +61,6 @@ pub fn run(a: &SimulateArgs) -> Result<ExitCode> {
     for (i, (e, t)) in sim.peak_errors().iter().enumerate() {
         say!("  {}      {e:>12.4e}   {t:>8.2}", i + 1);
     }
-    outputs::say_written(&written, started, computed, "simulating");
+    outputs::say_written(written, &a.visuals, started, computed, "simulating")?;
     Ok(ExitCode::SUCCESS)
 }

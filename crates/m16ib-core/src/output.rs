@@ -46,6 +46,7 @@ use std::hash::{BuildHasher, Hasher};
 use std::io::{self, BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::error::{Error, Result};
 
@@ -71,12 +72,14 @@ pub struct Staged {
     swept: Vec<PathBuf>,
 }
 
-/// The file a [`Staged::add_with`] writer writes into: buffered, seekable,
-/// and keeping the first I/O error so that it is reported with the target's name.
+/// The file a [`Staged::add_with`] or [`Staged::add_owned`] writer writes
+/// into: buffered, seekable, and keeping the first I/O error so that it is
+/// reported with the target's name (also when the writer drops the sink).
 #[derive(Debug)]
 pub struct Sink {
     file: BufWriter<File>,
-    error: Option<io::Error>,
+    /// The first I/O error, shared with the batch that made the sink.
+    error: Arc<Mutex<Option<io::Error>>>,
 }
 
 impl Sink {
@@ -86,13 +89,13 @@ impl Sink {
             Some(code) => io::Error::from_raw_os_error(code),
             None => io::Error::new(e.kind(), e.to_string()),
         };
-        self.error.get_or_insert(e);
+        self.error.lock().unwrap_or_else(PoisonError::into_inner).get_or_insert(e);
         copy
     }
 
     /// Refuses every operation after a failure (a later one would not be reported).
     fn check(&self) -> io::Result<()> {
-        match &self.error {
+        match &*self.error.lock().unwrap_or_else(PoisonError::into_inner) {
             Some(e) => Err(io::Error::new(e.kind(), "an earlier write to this file failed")),
             None => Ok(()),
         }
@@ -136,6 +139,14 @@ impl Staged {
     /// the [`Sink`]. An I/O error (a full disk, `EFBIG` under a file-size limit)
     /// is reported as [`Error::Io`] on `target`, whatever `write` returns.
     pub fn add_with(&mut self, target: impl AsRef<Path>, write: impl FnOnce(&mut Sink) -> Result<()>) -> Result<()> {
+        self.add_owned(target, |mut sink| write(&mut sink).map(|()| sink))
+    }
+
+    /// [`Staged::add_with`] for a writer that takes the [`Sink`] by value (one
+    /// that must own what it writes into, as a `'static` writer thread does) and
+    /// hands it back when done. An I/O error is reported as [`Error::Io`] on
+    /// `target` also when `write` fails without handing the sink back.
+    pub fn add_owned(&mut self, target: impl AsRef<Path>, write: impl FnOnce(Sink) -> Result<Sink>) -> Result<()> {
         let target = target.as_ref().to_path_buf();
         let io = |source| Error::Io { action: "write", path: target.clone(), source };
         let dir = folder(&target).to_path_buf();
@@ -150,17 +161,18 @@ impl Staged {
         let (tmp, file) =
             create_exclusive(std::iter::repeat_with(|| dir.join(name("tmp"))), existing.as_ref()).map_err(io)?;
         self.entries.push(Entry { target: target.clone(), tmp, backup: None });
-        let mut sink = Sink { file: BufWriter::with_capacity(1 << 16, file), error: None };
-        let result = write(&mut sink).and_then(|()| {
+        let error = Arc::new(Mutex::new(None));
+        let sink = Sink { file: BufWriter::with_capacity(1 << 16, file), error: Arc::clone(&error) };
+        // The sink (and its file) is closed here, whichever way `write` ended.
+        let result = write(sink).and_then(|mut sink| {
             sink.flush().and_then(|()| sink.file.get_ref().sync_all()).map_err(|e| sink.fail(e)).map_err(io)
         });
-        let result = match (result, sink.error.take()) {
+        let result = match (result, error.lock().unwrap_or_else(PoisonError::into_inner).take()) {
             (_, Some(source)) => Err(io(source)),
             (result, None) => result,
         };
         if result.is_err() {
             // Nothing half-written stays staged, even if the caller commits anyway.
-            drop(sink);
             if let Some(e) = self.entries.pop() {
                 let _ = fs::remove_file(e.tmp);
             }

@@ -8,8 +8,10 @@
 //! | module | what |
 //! |---|---|
 //! | [`motion`] | the link frames (base → links 1 … 6 → tip, under the robot's names), end-effector motion, joint wrenches |
-//! | [`schemas`] | the JSON Schemas embedded in the MCAP (`foxglove.*` and `m16ib.*`) |
-//! | [`mcap`] | `lift.mcap`: chunked, zstd-compressed, indexed, streamed |
+//! | [`messages`] | m16ib's own channels' types, whose JSON Schemas are generated from them (`m16ib.*`) |
+//! | [`publish`] | the channels and what each carries per sample, through the Foxglove SDK (`foxglove.*` from the SDK) |
+//! | [`mcap`] | `lift.mcap` with the SDK's writer: chunked, zstd-compressed, indexed, streamed |
+//! | `live` | (feature `live`) the SDK's WebSocket server: the motion played to the Foxglove app as it runs |
 //! | [`layout`] | `lift.layout.json`: a Foxglove layout (3D panel and plots) |
 //! | [`plots`] | the PNG figures |
 //! | [`canvas`] | the small rasteriser behind them: lines, text, PNG |
@@ -27,10 +29,13 @@
 
 pub mod canvas;
 pub mod layout;
+#[cfg(feature = "live")]
+pub mod live;
 pub mod mcap;
+pub mod messages;
 pub mod motion;
 pub mod plots;
-pub mod schemas;
+pub mod publish;
 
 pub use crate::mcap::{mcap_bytes, mcap_bytes_with_plan, write_log, write_mcap, McapOptions};
 pub use crate::plots::{

@@ -1,9 +1,13 @@
-//! `lift.mcap` read back with the `mcap` crate: every message decoded and
-//! checked against its embedded schema, counts and timestamps, `/tf` composed
-//! to `tool0` against forward kinematics, and the physics the other topics carry.
+//! `lift.mcap` read back with the `mcap` crate: every message decoded with the
+//! schema its channel carries (protobuf descriptors from the file, JSON Schemas
+//! through the `jsonschema` crate), the well-known schemas against Foxglove's
+//! published ones, counts and timestamps, `/tf` composed to `tool0` against
+//! forward kinematics, and the physics the other topics carry.
 
 use std::collections::BTreeMap;
 
+use foxglove::messages::{FrameTransforms, JointStates, PoseInFrame, SceneUpdate};
+use foxglove::Encode;
 use m16ib_core::consts::{G, NJ};
 use m16ib_core::fk::{fk, frames};
 use m16ib_core::lift::{lift, LiftSpec};
@@ -16,91 +20,39 @@ const FRAME_NAMES: [&str; NJ + 2] = ["base_link", "link_1", "link_2", "link_3", 
 /// Its joint names.
 const JOINT_NAMES: [&str; NJ] = ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"];
 use nalgebra::{Quaternion, Translation3, UnitQuaternion, Vector3};
+use prost::Message;
+use prost_reflect::{DescriptorPool, DynamicMessage, ReflectMessage};
 use serde_json::Value;
 
-/// A structural JSON Schema validator for the keywords the embedded schemas
-/// use: `type` (object, array, number, integer, string, boolean),
-/// `properties`, `required`, `items`, `minimum`, `maximum`, `oneOf` of
-/// `const`s, and the annotations `title`, `description`, `$comment`,
-/// `contentEncoding`. Any other keyword is an error, so no rule is skipped
-/// silently. Stricter than JSON Schema in one way: an object may hold only
-/// the properties its schema names, which catches misspelt fields.
-fn validate(schema: &Value, v: &Value, at: &str) -> Result<(), String> {
-    let s = schema.as_object().ok_or(format!("{at}: schema is not an object"))?;
-    for key in s.keys() {
-        let known = [
-            "title",
-            "description",
-            "$comment",
-            "contentEncoding",
-            "type",
-            "properties",
-            "required",
-            "items",
-            "minimum",
-            "maximum",
-            "oneOf",
-        ];
-        if !known.contains(&key.as_str()) {
-            return Err(format!("{at}: unsupported schema keyword {key:?}"));
-        }
+/// A protobuf message as JSON: every field of its descriptor under its proto
+/// name (defaults included), `google.protobuf.Timestamp`/`Duration` as Foxglove
+/// shows them (`sec`, `nsec`), enums as their numbers.
+fn proto_json(m: &DynamicMessage) -> Value {
+    let d = m.descriptor();
+    if matches!(d.full_name(), "google.protobuf.Timestamp" | "google.protobuf.Duration") {
+        let sec = m.get_field_by_name("seconds").unwrap().as_i64().unwrap();
+        let nsec = m.get_field_by_name("nanos").unwrap().as_i32().unwrap();
+        return serde_json::json!({ "sec": sec, "nsec": nsec });
     }
-    if let Some(t) = s.get("type") {
-        let ok = match t.as_str() {
-            Some("object") => v.is_object(),
-            Some("array") => v.is_array(),
-            Some("number") => v.is_number(),
-            Some("integer") => v.is_i64() || v.is_u64(),
-            Some("string") => v.is_string(),
-            Some("boolean") => v.is_boolean(),
-            _ => return Err(format!("{at}: unsupported type {t}")),
-        };
-        if !ok {
-            return Err(format!("{at}: {v} is not of type {t}"));
-        }
+    let fields = d.fields().map(|f| (f.name().to_string(), proto_value(&m.get_field(&f)))).collect();
+    Value::Object(fields)
+}
+
+fn proto_value(v: &prost_reflect::Value) -> Value {
+    use prost_reflect::Value as P;
+    match v {
+        P::Bool(b) => Value::Bool(*b),
+        P::I32(x) | P::EnumNumber(x) => (*x).into(),
+        P::I64(x) => (*x).into(),
+        P::U32(x) => (*x).into(),
+        P::U64(x) => (*x).into(),
+        P::F32(x) => f64::from(*x).into(),
+        P::F64(x) => (*x).into(),
+        P::String(s) => s.as_str().into(),
+        P::Message(m) => proto_json(m),
+        P::List(items) => Value::Array(items.iter().map(proto_value).collect()),
+        other => panic!("a field kind the log never sends: {other:?}"),
     }
-    if let Some(min) = s.get("minimum").and_then(Value::as_f64) {
-        if v.as_f64().is_none_or(|x| x < min) {
-            return Err(format!("{at}: {v} < minimum {min}"));
-        }
-    }
-    if let Some(max) = s.get("maximum").and_then(Value::as_f64) {
-        if v.as_f64().is_none_or(|x| x > max) {
-            return Err(format!("{at}: {v} > maximum {max}"));
-        }
-    }
-    if let Some(one_of) = s.get("oneOf") {
-        let consts: Vec<&Value> = one_of
-            .as_array()
-            .ok_or(format!("{at}: oneOf is not an array"))?
-            .iter()
-            .map(|o| o.get("const").ok_or(format!("{at}: oneOf entry without const")))
-            .collect::<Result<_, _>>()?;
-        if !consts.contains(&v) {
-            return Err(format!("{at}: {v} is none of {consts:?}"));
-        }
-    }
-    if let Some(props) = s.get("properties").and_then(Value::as_object) {
-        let obj = v.as_object().ok_or(format!("{at}: properties on a non-object"))?;
-        for (k, x) in obj {
-            let sub = props.get(k).ok_or(format!("{at}: field {k:?} is not in the schema"))?;
-            validate(sub, x, &format!("{at}.{k}"))?;
-        }
-    }
-    if let Some(req) = s.get("required").and_then(Value::as_array) {
-        for k in req {
-            let k = k.as_str().ok_or(format!("{at}: required entry is not a string"))?;
-            if v.get(k).is_none() {
-                return Err(format!("{at}: required field {k:?} is missing"));
-            }
-        }
-    }
-    if let Some(items) = s.get("items") {
-        for (i, x) in v.as_array().ok_or(format!("{at}: items on a non-array"))?.iter().enumerate() {
-            validate(items, x, &format!("{at}[{i}]"))?;
-        }
-    }
-    Ok(())
 }
 
 /// One decoded message.
@@ -120,20 +72,41 @@ fn report() -> (Robot, Trajectory, Vec<u8>) {
     (robot, traj, bytes)
 }
 
-/// Every message in file order, each checked against its channel's embedded schema.
+/// Decodes one message with the schema its channel carries: protobuf with the
+/// file descriptor set of the schema record (no unknown fields, and encoding the
+/// decoded message again gives the same bytes), JSON validated against the
+/// embedded JSON Schema by the `jsonschema` crate.
+fn decode(schema: &mcap::Schema, encoding: &str, data: &[u8], topic: &str) -> Value {
+    match (schema.encoding.as_str(), encoding) {
+        ("protobuf", "protobuf") => {
+            let pool = DescriptorPool::decode(&schema.data[..]).unwrap();
+            let desc = pool.get_message_by_name(&schema.name).unwrap_or_else(|| panic!("{topic}: no {}", schema.name));
+            let m = DynamicMessage::decode(desc, data).unwrap_or_else(|e| panic!("{topic}: {e}"));
+            assert_eq!(m.unknown_fields().count(), 0, "{topic}: fields outside {}", schema.name);
+            assert_eq!(m.encode_to_vec(), data, "{topic}: re-encoded differently");
+            proto_json(&m)
+        }
+        ("jsonschema", "json") => {
+            let schema_json: Value = serde_json::from_slice(&schema.data).unwrap();
+            assert_eq!(schema_json["title"], schema.name.as_str(), "schema title names the schema");
+            let json: Value = serde_json::from_slice(data).unwrap();
+            let validator = jsonschema::validator_for(&schema_json).unwrap();
+            if let Err(e) = validator.validate(&json) {
+                panic!("a message on {topic} violates {}: {e}", schema.name);
+            }
+            json
+        }
+        other => panic!("{topic}: schema and message encodings {other:?}"),
+    }
+}
+
+/// Every message in file order, each decoded with its channel's schema.
 fn decode_all(bytes: &[u8]) -> Vec<Msg> {
     let mut out = Vec::new();
     for m in mcap::MessageStream::new(bytes).unwrap() {
         let m = m.unwrap();
-        assert_eq!(m.channel.message_encoding, "json", "{}", m.channel.topic);
         let schema = m.channel.schema.as_ref().expect("every channel has a schema");
-        assert_eq!(schema.encoding, "jsonschema", "{}", m.channel.topic);
-        let schema_json: Value = serde_json::from_slice(&schema.data).unwrap();
-        assert_eq!(schema_json["title"], schema.name.as_str(), "schema title names the schema");
-        let json: Value = serde_json::from_slice(&m.data).unwrap();
-        if let Err(e) = validate(&schema_json, &json, &m.channel.topic) {
-            panic!("message {} on {} violates {}: {e}", m.sequence, m.channel.topic, schema.name);
-        }
+        let json = decode(schema, &m.channel.message_encoding, &m.data, &m.channel.topic);
         out.push(Msg {
             topic: m.channel.topic.clone(),
             log_time: m.log_time,
@@ -200,24 +173,143 @@ fn every_message_decodes_against_its_embedded_schema() {
     assert!(msgs.len() > 5 * 251);
 }
 
+/// The schema record of `topic` in a log.
+fn schema_of(bytes: &[u8], topic: &str) -> (String, String, Vec<u8>) {
+    let summary = mcap::Summary::read(bytes).unwrap().unwrap();
+    let ch = summary.channels.values().find(|c| c.topic == topic).unwrap_or_else(|| panic!("no {topic}"));
+    let s = ch.schema.as_ref().unwrap();
+    (s.name.clone(), s.encoding.clone(), s.data.to_vec())
+}
+
 #[test]
-fn the_validator_rejects_what_the_schemas_forbid() {
-    let schema = m16ib_viz::schemas::joint_states();
-    let good: Value = serde_json::json!({ "timestamp": { "sec": 1, "nsec": 2 }, "joints": [{ "name": "joint_1" }] });
-    assert!(validate(&schema, &good, "").is_ok());
-    for bad in [
-        serde_json::json!({ "timestamp": { "sec": 1, "nsec": 2 } }),
-        serde_json::json!({ "timestamp": { "sec": 1, "nsec": 1_000_000_000 }, "joints": [] }),
-        serde_json::json!({ "timestamp": { "sec": -1, "nsec": 0 }, "joints": [] }),
-        serde_json::json!({ "timestamp": { "sec": 1, "nsec": 2 }, "joints": [{ "position": 1.0 }] }),
-        serde_json::json!({ "timestamp": { "sec": 1, "nsec": 2 }, "joints": [{ "name": "j", "effort": "1" }] }),
-        serde_json::json!({ "timestamp": { "sec": 1, "nsec": 2 }, "joints": [{ "name": "j", "torque": 1.0 }] }),
+fn the_well_known_channels_carry_foxglove_s_published_schemas() {
+    let (_, _, bytes) = report();
+    // Byte for byte the SDK's own descriptor sets (the files Foxglove publishes).
+    for (topic, sdk) in [
+        (topics::JOINT_STATES, JointStates::get_schema()),
+        (topics::TF, FrameTransforms::get_schema()),
+        (topics::SCENE, SceneUpdate::get_schema()),
+        (topics::PATH, SceneUpdate::get_schema()),
+        (topics::END_EFFECTOR_POSE, PoseInFrame::get_schema()),
     ] {
-        assert!(validate(&schema, &bad, "").is_err(), "{bad} passed");
+        let sdk = sdk.unwrap();
+        let (name, encoding, data) = schema_of(&bytes, topic);
+        assert_eq!((name.as_str(), encoding.as_str()), (sdk.name.as_str(), "protobuf"), "{topic}");
+        assert!(data == sdk.data.as_ref(), "{topic}: the schema differs from the SDK's");
     }
-    let deletion_type = &m16ib_viz::schemas::scene_update()["properties"]["deletions"]["items"]["properties"]["type"];
-    assert!(validate(deletion_type, &serde_json::json!(1), "").is_ok());
-    assert!(validate(deletion_type, &serde_json::json!(2), "").is_err());
+    // And they are the published .proto files (foxglove-sdk, schemas/proto/foxglove): field
+    // numbers, names and types as written there, the primitives the hand-written JSON Schema
+    // of before left out included.
+    use prost_reflect::Kind;
+    let published: [(&str, &str, &[(u32, &str, &str)]); 4] = [
+        (
+            topics::JOINT_STATES,
+            "foxglove.JointState",
+            &[
+                (1, "name", "string"),
+                (2, "position", "double"),
+                (3, "velocity", "double"),
+                (4, "acceleration", "double"),
+                (5, "effort", "double"),
+            ],
+        ),
+        (
+            topics::TF,
+            "foxglove.FrameTransform",
+            &[
+                (1, "timestamp", "google.protobuf.Timestamp"),
+                (2, "parent_frame_id", "string"),
+                (3, "child_frame_id", "string"),
+                (4, "translation", "foxglove.Vector3"),
+                (5, "rotation", "foxglove.Quaternion"),
+            ],
+        ),
+        (
+            topics::SCENE,
+            "foxglove.SceneEntity",
+            &[
+                (1, "timestamp", "google.protobuf.Timestamp"),
+                (2, "frame_id", "string"),
+                (3, "id", "string"),
+                (4, "lifetime", "google.protobuf.Duration"),
+                (5, "frame_locked", "bool"),
+                (6, "metadata", "foxglove.KeyValuePair"),
+                (7, "arrows", "foxglove.ArrowPrimitive"),
+                (8, "cubes", "foxglove.CubePrimitive"),
+                (9, "spheres", "foxglove.SpherePrimitive"),
+                (10, "cylinders", "foxglove.CylinderPrimitive"),
+                (11, "lines", "foxglove.LinePrimitive"),
+                (12, "triangles", "foxglove.TriangleListPrimitive"),
+                (13, "texts", "foxglove.TextPrimitive"),
+                (14, "models", "foxglove.ModelPrimitive"),
+            ],
+        ),
+        (
+            topics::END_EFFECTOR_POSE,
+            "foxglove.PoseInFrame",
+            &[(1, "timestamp", "google.protobuf.Timestamp"), (2, "frame_id", "string"), (3, "pose", "foxglove.Pose")],
+        ),
+    ];
+    for (topic, message, fields) in published {
+        let (_, _, data) = schema_of(&bytes, topic);
+        let pool = DescriptorPool::decode(&data[..]).unwrap();
+        let d = pool.get_message_by_name(message).unwrap_or_else(|| panic!("{topic}: no {message}"));
+        let got: Vec<(u32, String, String)> = d
+            .fields()
+            .map(|f| {
+                let kind = match f.kind() {
+                    Kind::Message(m) => m.full_name().to_string(),
+                    Kind::String => "string".into(),
+                    Kind::Double => "double".into(),
+                    Kind::Bool => "bool".into(),
+                    other => format!("{other:?}"),
+                };
+                (f.number(), f.name().to_string(), kind)
+            })
+            .collect();
+        let want: Vec<(u32, String, String)> =
+            fields.iter().map(|(n, f, k)| (*n, f.to_string(), k.to_string())).collect();
+        assert_eq!(got, want, "{message}");
+    }
+}
+
+#[test]
+fn the_json_schemas_reject_what_they_forbid() {
+    // m16ib's own schemas, generated from the Rust types, as the file carries them.
+    let (_, _, bytes) = report();
+    let (name, encoding, data) = schema_of(&bytes, topics::END_EFFECTOR_STATE);
+    assert_eq!((name.as_str(), encoding.as_str()), ("m16ib.EndEffectorState", "jsonschema"));
+    let schema: Value = serde_json::from_slice(&data).unwrap();
+    let v = jsonschema::validator_for(&schema).unwrap();
+    let xyz = serde_json::json!({ "x": 0.0, "y": 1.0, "z": 2.0 });
+    let good = serde_json::json!({
+        "timestamp": { "sec": 1, "nsec": 2 }, "frame_id": "base_link", "position": xyz, "velocity": xyz,
+        "acceleration": xyz, "angular_velocity": xyz, "angular_acceleration": xyz
+    });
+    assert!(v.is_valid(&good));
+    let mutate = |f: &dyn Fn(&mut Value)| {
+        let mut m = good.clone();
+        f(&mut m);
+        m
+    };
+    for bad in [
+        mutate(&|m| drop(m.as_object_mut().unwrap().remove("velocity"))),
+        mutate(&|m| m["timestamp"]["nsec"] = 1_000_000_000.into()),
+        mutate(&|m| m["timestamp"]["sec"] = (-1).into()),
+        mutate(&|m| m["position"]["x"] = "1".into()),
+        mutate(&|m| m["position"]["w"] = 1.0.into()),
+        mutate(&|m| m["speed"] = 1.0.into()),
+    ] {
+        assert!(!v.is_valid(&bad), "{bad} passed");
+    }
+    let (_, _, data) = schema_of(&bytes, topics::JOINT_WRENCHES);
+    let v = jsonschema::validator_for(&serde_json::from_slice(&data).unwrap()).unwrap();
+    let wrench = serde_json::json!({ "name": "joint_1", "origin_frame_id": "link_1", "force": xyz, "moment": xyz });
+    let msg = |w: Value| serde_json::json!({ "timestamp": { "sec": 1, "nsec": 2 }, "frame_id": "b", "wrenches": [w] });
+    assert!(v.is_valid(&msg(wrench.clone())));
+    let mut no_moment = wrench;
+    no_moment.as_object_mut().unwrap().remove("moment");
+    assert!(!v.is_valid(&msg(no_moment)));
 }
 
 #[test]
@@ -250,12 +342,16 @@ fn counts_and_timestamps_follow_the_samples() {
     }
     assert_eq!(DEFAULT_START_NS, 1_767_225_600_000_000_000);
     assert_eq!(log_time(DEFAULT_START_NS, 10.0), DEFAULT_START_NS + 10_000_000_000);
-    // Log times never go back; sequence numbers count up from 1.
+    // Log times never go back; each channel's sequence numbers count up from 1.
     for (i, w) in msgs.windows(2).enumerate() {
         assert!(w[0].log_time <= w[1].log_time, "message {i}");
-        assert_eq!(w[1].sequence, w[0].sequence + 1);
     }
-    assert_eq!(msgs[0].sequence, 1);
+    let mut last: BTreeMap<&str, u32> = BTreeMap::new();
+    for m in &msgs {
+        let seq = last.entry(m.topic.as_str()).or_insert(0);
+        assert_eq!(m.sequence, *seq + 1, "{}", m.topic);
+        *seq = m.sequence;
+    }
 }
 
 #[test]
