@@ -81,7 +81,8 @@ fn a_viewer_receives_the_server_info_the_channels_and_the_first_sample() {
     }
     assert!(info.unwrap()["name"].as_str().unwrap().starts_with("m16ib"));
     let topics: Vec<&str> = channels.keys().map(String::as_str).collect();
-    for t in ["/joint_states", "/tf", "/scene", "/path", "/end_effector/pose", "/end_effector/state", "/joint_wrenches"] {
+    for t in ["/joint_states", "/tf", "/scene", "/path", "/end_effector/pose", "/end_effector/state", "/joint_wrenches"]
+    {
         assert!(topics.contains(&t), "{t} not advertised: {topics:?}");
     }
     let joints = &channels["/joint_states"];

@@ -224,7 +224,7 @@ fn path_scene(base: &str, path: &[Vector3<f64>]) -> SceneUpdate {
     // (n − 1)/k + 1 strided points, one more for the last unless it is among them: at most the bound.
     let step = if path.len() <= PATH_POINTS_MAX { 1 } else { (path.len() - 1).div_ceil(PATH_POINTS_MAX - 1) };
     let mut points: Vec<Point3> = path.iter().step_by(step).map(point).collect();
-    if path.len().saturating_sub(1) % step != 0 {
+    if !path.len().saturating_sub(1).is_multiple_of(step) {
         points.extend(path.last().map(point));
     }
     let line = LinePrimitive {

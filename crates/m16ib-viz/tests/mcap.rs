@@ -173,6 +173,9 @@ fn every_message_decodes_against_its_embedded_schema() {
     assert!(msgs.len() > 5 * 251);
 }
 
+/// A field of a published `.proto` message: number, name, type.
+type Field = (u32, &'static str, &'static str);
+
 /// The schema record of `topic` in a log.
 fn schema_of(bytes: &[u8], topic: &str) -> (String, String, Vec<u8>) {
     let summary = mcap::Summary::read(bytes).unwrap().unwrap();
@@ -201,7 +204,7 @@ fn the_well_known_channels_carry_foxglove_s_published_schemas() {
     // numbers, names and types as written there, the primitives the hand-written JSON Schema
     // of before left out included.
     use prost_reflect::Kind;
-    let published: [(&str, &str, &[(u32, &str, &str)]); 4] = [
+    let published: [(&str, &str, &[Field]); 4] = [
         (
             topics::JOINT_STATES,
             "foxglove.JointState",
