@@ -4,16 +4,8 @@
 //! advertisements, subscribes to `/joint_states` and decodes the first message
 //! with the protobuf schema advertised for it; and the addresses refused.
 
-use std::collections::BTreeMap;
-use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
-
-use base64::Engine as _;
-use prost_reflect::{DescriptorPool, DynamicMessage};
-use serde_json::Value;
-use tungstenite::client::IntoClientRequest;
-use tungstenite::Message;
+use std::process::{Command, Output};
 
 fn m16ib(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
@@ -30,14 +22,19 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-/// The first data row of a CSV `lift` wrote.
-fn first_row(csv: &Path) -> Vec<f64> {
-    let text = std::fs::read_to_string(csv).unwrap();
-    text.lines().nth(1).unwrap().split(',').map(|f| f.parse().unwrap()).collect()
-}
-
+#[cfg(feature = "live")]
 #[test]
 fn a_viewer_receives_the_server_info_the_channels_and_the_first_sample() {
+    use std::collections::BTreeMap;
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+
+    use base64::Engine as _;
+    use prost_reflect::{DescriptorPool, DynamicMessage};
+    use serde_json::Value;
+    use tungstenite::client::IntoClientRequest;
+    use tungstenite::Message;
+
     let dir = scratch("viewer");
     let out = dir.join("out");
     // Port 0: the server takes a free port and prints it.
@@ -110,7 +107,8 @@ fn a_viewer_receives_the_server_info_the_channels_and_the_first_sample() {
     let list = list.as_list().unwrap();
     assert_eq!(list.len(), 6);
     // The first sample of the trajectory, as lift.csv has it (t, q1 … q6, qd1 …, qdd1 …, tau1 …).
-    let row = first_row(&out.join("lift.csv"));
+    let csv = std::fs::read_to_string(out.join("lift.csv")).unwrap();
+    let row: Vec<f64> = csv.lines().nth(1).unwrap().split(',').map(|f| f.parse().unwrap()).collect();
     assert_eq!(row[0], 0.0);
     for (i, j) in list.iter().enumerate() {
         let j = j.as_message().unwrap();
@@ -149,8 +147,10 @@ fn unusable_addresses_and_speeds_are_refused_before_anything_is_written() {
     refused(&["--live", "127.0.0.1:99999"], "--live");
     // An address of another machine cannot be listened on.
     refused(&["--live", "192.0.2.1:8765"], "--live");
-    refused(&["--live", "127.0.0.1:0", "--speed", "0"], "--speed");
-    refused(&["--live", "127.0.0.1:0", "--speed", "inf"], "--speed");
+    // (Without the live view built in, every --live is refused naming --live.)
+    let speed = if cfg!(feature = "live") { "--speed" } else { "--live" };
+    refused(&["--live", "127.0.0.1:0", "--speed", "0"], speed);
+    refused(&["--live", "127.0.0.1:0", "--speed", "inf"], speed);
     // --speed and --once mean nothing without --live.
     refused(&["--once"], "--live");
     drop(taken);
