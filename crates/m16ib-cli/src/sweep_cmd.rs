@@ -124,7 +124,7 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
     let failed = rows.iter().filter(|r| r.figures.is_none()).count();
     say!("feasible: {feasible} of {n} points; {failed} without a lift (unreachable or no feasible duration; see `reason`)");
     say!("{:.1} points/s", n as f64 / computed.as_secs_f64().max(1e-12));
-    outputs::say_written(&written, started, computed, "sweeping");
+    outputs::say_paths(&written, started, computed, "sweeping");
     Ok(ExitCode::SUCCESS)
 }
 
