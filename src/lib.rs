@@ -133,3 +133,81 @@ pub fn shared_testdata(name: &str) -> Option<std::path::PathBuf> {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/testdata").join(name);
     p.exists().then_some(p)
 }
+
+/// The 64-bit Mersenne Twister `std::mt19937_64` of C++ (Matsumoto and Nishimura,
+/// the parameters fixed by [rand.predef] of the C++ standard), so that a bench
+/// draws the same states as `benches/pinocchio/bench.cpp`.
+pub struct Mt64 {
+    mt: [u64; 312],
+    i: usize,
+}
+
+impl Mt64 {
+    /// Seeded as `std::mt19937_64(seed)`.
+    pub fn new(seed: u64) -> Mt64 {
+        let mut mt = [0u64; 312];
+        mt[0] = seed;
+        for i in 1..312 {
+            mt[i] = 6_364_136_223_846_793_005u64.wrapping_mul(mt[i - 1] ^ (mt[i - 1] >> 62)).wrapping_add(i as u64);
+        }
+        Mt64 { mt, i: 312 }
+    }
+
+    /// The next 64-bit output.
+    pub fn next_u64(&mut self) -> u64 {
+        const N: usize = 312;
+        const M: usize = 156;
+        const UPPER: u64 = 0xFFFF_FFFF_8000_0000;
+        const LOWER: u64 = 0x7FFF_FFFF;
+        const A: u64 = 0xB502_6F5A_A966_19E9;
+        if self.i >= N {
+            for k in 0..N {
+                let x = (self.mt[k] & UPPER) | (self.mt[(k + 1) % N] & LOWER);
+                self.mt[k] = self.mt[(k + M) % N] ^ (x >> 1) ^ if x & 1 != 0 { A } else { 0 };
+            }
+            self.i = 0;
+        }
+        let mut y = self.mt[self.i];
+        self.i += 1;
+        y ^= (y >> 29) & 0x5555_5555_5555_5555;
+        y ^= (y << 17) & 0x71D6_7FFF_EDA6_0000;
+        y ^= (y << 37) & 0xFFF7_EEE0_0000_0000;
+        y ^ (y >> 43)
+    }
+
+    /// lo + (hi − lo)·u with u = (x >> 11)·2⁻⁵³, as `bench.cpp` maps a draw x.
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64))
+    }
+}
+
+/// The `n` states of `benches/pinocchio/bench.cpp` (seed 20240616; per state q, v,
+/// a, τ, each joint 1…6: q ∈ [−π, π), v ∈ [−2, 2), a, τ ∈ [−5, 5)): (q, θ̇, θ̈, τ).
+pub fn pinocchio_bench_states(n: usize) -> Vec<[Vector6<f64>; 4]> {
+    let mut g = Mt64::new(20_240_616);
+    let pi = std::f64::consts::PI;
+    (0..n)
+        .map(|_| {
+            let mut draw = |lo: f64, hi: f64| {
+                let mut x = Vector6::zeros();
+                for j in 0..6 {
+                    x[j] = g.range(lo, hi);
+                }
+                x
+            };
+            [draw(-pi, pi), draw(-2.0, 2.0), draw(-5.0, 5.0), draw(-5.0, 5.0)]
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn mt64_is_the_standards_mt19937_64() {
+        // [rand.predef]: the 10000th invocation of a default-constructed
+        // mt19937_64 (seed 5489) produces 9981545732273789042.
+        let mut g = super::Mt64::new(5489);
+        let x = (0..10_000).map(|_| g.next_u64()).last();
+        assert_eq!(x, Some(9_981_545_732_273_789_042));
+    }
+}

@@ -66,7 +66,11 @@ fn batch_rnea_equals_one_state_at_a_time() {
     let mut rng = Rng(23);
     for n in [0, 1, 7, PARALLEL_THRESHOLD + 13] {
         let mut draw = |a: f64| (0..6 * n).map(|_| rng.range(-a, a)).collect::<Vec<f64>>();
-        let (q, qd, qdd) = (draw(3.0), draw(2.0), draw(5.0));
+        let (mut q, qd, qdd) = (draw(3.0), draw(2.0), draw(5.0));
+        if n > 7 {
+            // Angles beyond the sin/cos kernel's range in one lane of a SIMD block.
+            q[6 * 5 + 2] = 2.5e5;
+        }
         for threads in [1, 2, 0] {
             let mut tau = vec![f64::NAN; 6 * n];
             rnea_batch(&robot, &q, &qd, &qdd, &mut tau, threads).unwrap();
@@ -92,4 +96,31 @@ fn batch_rnea_names_a_mismatched_argument() {
     assert_eq!(name(rnea_batch(&robot, &q, &short, &q, &mut tau, 1)), "qd");
     assert_eq!(name(rnea_batch(&robot, &q, &q, &short, &mut tau, 1)), "qdd");
     assert_eq!(name(rnea_batch(&robot, &q, &q, &q, &mut tau[..6], 1)), "tau");
+}
+
+/// Every lane width of the SIMD recursion gives each state the bits of the
+/// one-state recursion, on the plain (unfused) arithmetic that any processor runs.
+#[test]
+fn simd_lanes_equal_the_one_state_recursion() {
+    use m16ib_core::rnea_fast::{rnea_generic, Lanes};
+    fn check<const N: usize>(robot: &Robot, rng: &mut Rng) {
+        let mut draw =
+            |a: f64| -> [Lanes<N>; 6] { std::array::from_fn(|_| Lanes(std::array::from_fn(|_| rng.range(-a, a)))) };
+        let (mut q, qd, qdd) = (draw(7.0), draw(3.0), draw(10.0));
+        q[4].0[N - 1] = -3e5; // beyond the sin/cos kernel's range in the last lane
+        let t = rnea_generic(robot.bodies(), &q, &qd, &qdd);
+        for l in 0..N {
+            let lane = |x: &[Lanes<N>; 6]| -> [f64; 6] { std::array::from_fn(|j| x[j].0[l]) };
+            let one = rnea_generic(robot.bodies(), &lane(&q), &lane(&qd), &lane(&qdd));
+            assert_eq!(std::array::from_fn::<f64, 6, _>(|j| t[j].0[l]), one, "lane {l} of {N}");
+        }
+    }
+    let mut rng = Rng(24);
+    for robot in robots() {
+        for _ in 0..50 {
+            check::<2>(&robot, &mut rng);
+            check::<4>(&robot, &mut rng);
+            check::<8>(&robot, &mut rng);
+        }
+    }
 }

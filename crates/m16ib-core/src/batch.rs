@@ -2,9 +2,10 @@
 //! call: flat row-major N×6 slices (the layout of a C-contiguous numpy array),
 //! split into contiguous chunks across the machine's cores with scoped
 //! threads (no allocation, no thread pool kept alive; one splitting for all
-//! three). Within a chunk, RNEA takes [`LANES`] states at a time, transposed
-//! into structure-of-arrays form and run through the recursion side by side
-//! in SIMD registers ([`Lanes`]), with AVX2 where the processor has it; M(θ)
+//! three). Within a chunk, RNEA takes [`simd_lanes`] states at a time (eight
+//! f64 lanes of AVX-512 where the processor has it, four of AVX2 otherwise,
+//! picked at run time), transposed into structure-of-arrays form and run
+//! through the recursion side by side in SIMD registers ([`Lanes`]); M(θ)
 //! and θ̈ take one state at a time, with the robot's constants prepared once
 //! per chunk. The results are bit for bit those of
 //! [`Robot::rnea`], [`Robot::mass_matrix`] and [`Robot::forward_dynamics`].
@@ -13,7 +14,7 @@ use nalgebra::Vector6;
 
 use crate::consts::NJ;
 use crate::error::{Error, Result};
-use crate::rnea_fast::Lanes;
+use crate::rnea_fast::{fused, Lanes};
 use crate::robot::Robot;
 
 /// Below this many states one thread does all the work (a thread costs tens of µs).
@@ -137,64 +138,91 @@ where
     });
 }
 
-/// States per SIMD block.
-pub const LANES: usize = 4;
+/// States per SIMD block on this processor: 8 (f64 lanes of AVX-512) where it
+/// has AVX-512F, AVX2 and FMA; else 4 (AVX2, or two SSE2 registers).
+pub fn simd_lanes() -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if fused() && std::arch::is_x86_feature_detected!("avx512f") {
+        return 8;
+    }
+    4
+}
 
 fn serial(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
-    let blocks = q.len() / (NJ * LANES);
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor supports AVX2, checked just above.
-            unsafe { blocks_avx2(robot, q, qd, qdd, tau, blocks) };
-        } else {
-            blocks_simd(robot, q, qd, qdd, tau, blocks);
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    blocks_simd(robot, q, qd, qdd, tau, blocks);
+    let done = blocks(robot, q, qd, qdd, tau);
     let a = robot.armature();
     if a != [0.0; NJ] {
         // The rotor inertias' share, added as Robot::rnea adds it.
-        for (t, x) in tau[..blocks * LANES * NJ].chunks_exact_mut(NJ).zip(qdd.chunks_exact(NJ)) {
+        for (t, x) in tau[..done * NJ].chunks_exact_mut(NJ).zip(qdd.chunks_exact(NJ)) {
             for j in 0..NJ {
                 t[j] += a[j] * x[j];
             }
         }
     }
-
-    for k in blocks * LANES..q.len() / NJ {
+    for k in done..q.len() / NJ {
         let t = robot.rnea(&row(q, k), &row(qd, k), &row(qdd, k));
         tau[k * NJ..(k + 1) * NJ].copy_from_slice(t.as_slice());
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn blocks_avx2(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64], blocks: usize) {
-    blocks_simd(robot, q, qd, qdd, tau, blocks)
+/// The states of whole SIMD blocks, [`simd_lanes`] at a time, with fused
+/// multiply–adds exactly when [`Robot::rnea`] uses them ([`fused`]); returns
+/// how many states it did.
+fn blocks(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if fused() {
+        return if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the processor has AVX-512F, AVX2 and FMA, checked just above.
+            unsafe { blocks_avx512(robot, q, qd, qdd, tau) }
+        } else {
+            // SAFETY: the processor has AVX2 and FMA (`fused`).
+            unsafe { blocks_avx2(robot, q, qd, qdd, tau) }
+        };
+    }
+    blocks_simd::<4, false>(robot, q, qd, qdd, tau)
 }
 
-/// The first `blocks` × [`LANES`] states, a block at a time.
+/// # Safety
+/// The processor must have AVX-512F, AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn blocks_avx512(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
+    blocks_simd::<8, true>(robot, q, qd, qdd, tau)
+}
+
+/// # Safety
+/// The processor must have AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn blocks_avx2(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
+    blocks_simd::<4, true>(robot, q, qd, qdd, tau)
+}
+
+/// The first whole blocks of `N` states, a block at a time: transposed into
+/// structure-of-arrays form, run through the recursion side by side, and back.
 #[inline(always)]
-fn blocks_simd(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64], blocks: usize) {
-    const B: usize = NJ * LANES;
+fn blocks_simd<const N: usize, const F: bool>(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) -> usize {
     // Joint j of the block's state l sits at x[l·6 + j].
     let soa =
-        |x: &[f64]| -> [Lanes<LANES>; NJ] { std::array::from_fn(|j| Lanes(std::array::from_fn(|l| x[l * NJ + j]))) };
-    for b in 0..blocks {
-        let r = b * B..(b + 1) * B;
-        let t = crate::rnea_fast::rnea_generic(
-            &robot.bodies,
-            &soa(&q[r.clone()]),
-            &soa(&qd[r.clone()]),
-            &soa(&qdd[r.clone()]),
-        );
-        let out = &mut tau[r];
+        |x: &[f64]| -> [Lanes<N, F>; NJ] { std::array::from_fn(|j| Lanes(std::array::from_fn(|l| x[l * NJ + j]))) };
+    let blocks = q.len() / (NJ * N);
+    for ((out, x), (xd, xdd)) in tau
+        .chunks_exact_mut(NJ * N)
+        .zip(q.chunks_exact(NJ * N))
+        .zip(qd.chunks_exact(NJ * N).zip(qdd.chunks_exact(NJ * N)))
+    {
+        let t = crate::rnea_fast::rnea_generic(&robot.bodies, &soa(x), &soa(xd), &soa(xdd));
         for (j, tj) in t.iter().enumerate() {
-            for l in 0..LANES {
+            for l in 0..N {
                 out[l * NJ + j] = tj.0[l];
             }
         }
     }
+    blocks * N
 }

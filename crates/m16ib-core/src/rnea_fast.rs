@@ -30,7 +30,7 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
 use crate::bodies::{i_mask, m_rho_mask, pack, r_mask, twist_of, Body, ChainBodies, Code, Twist, ANY};
 use crate::consts::NJ;
-use crate::presets::m16ib::RNEA_STRUCTURE;
+use crate::presets::m16ib::{RNEA_BODY6, RNEA_STRUCTURE};
 use crate::trig;
 
 /// The scalar arithmetic of the recursion.
@@ -41,6 +41,13 @@ pub trait Real:
     fn splat(x: f64) -> Self;
     /// sin and cos of six joint angles.
     fn sin_cos6(q: &[Self; NJ]) -> ([Self; NJ], [Self; NJ]);
+    /// a·b + c: rounded once (a fused multiply–add) for a fused type, else `a * b + c`.
+    fn mul_add(a: Self, b: Self, c: Self) -> Self;
+    /// a·b − c, likewise.
+    #[inline(always)]
+    fn mul_sub(a: Self, b: Self, c: Self) -> Self {
+        Self::mul_add(a, b, -c)
+    }
 }
 
 impl Real for f64 {
@@ -52,24 +59,34 @@ impl Real for f64 {
     fn sin_cos6(q: &[f64; NJ]) -> ([f64; NJ], [f64; NJ]) {
         trig::sin_cos6(q)
     }
+    #[inline(always)]
+    fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+    #[inline(always)]
+    fn mul_sub(a: f64, b: f64, c: f64) -> f64 {
+        a * b - c
+    }
 }
 
 /// `N` states side by side: each operation applies lane by lane (and compiles
-/// to SIMD instructions).
+/// to SIMD instructions). With `FUSED`, [`Real::mul_add`] is one fused
+/// multiply–add per lane: only for code compiled with the `fma` target feature
+/// (elsewhere it would call the C library's `fma`, correct but slow), as
+/// [`crate::batch`] and [`Robot::rnea`](crate::Robot::rnea) do after checking the processor.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(align(32))]
-pub struct Lanes<const N: usize>(pub [f64; N]);
+pub struct Lanes<const N: usize, const FUSED: bool = false>(pub [f64; N]);
 
 macro_rules! lanes_op {
     ($tr:ident, $f:ident, $op:tt, $tra:ident, $fa:ident) => {
-        impl<const N: usize> $tr for Lanes<N> {
+        impl<const N: usize, const F: bool> $tr for Lanes<N, F> {
             type Output = Self;
             #[inline(always)]
             fn $f(self, o: Self) -> Self {
                 Lanes(std::array::from_fn(|i| self.0[i] $op o.0[i]))
             }
         }
-        impl<const N: usize> $tra for Lanes<N> {
+        impl<const N: usize, const F: bool> $tra for Lanes<N, F> {
             #[inline(always)]
             fn $fa(&mut self, o: Self) {
                 *self = *self $op o;
@@ -80,7 +97,7 @@ macro_rules! lanes_op {
 lanes_op!(Add, add, +, AddAssign, add_assign);
 lanes_op!(Sub, sub, -, SubAssign, sub_assign);
 
-impl<const N: usize> Mul for Lanes<N> {
+impl<const N: usize, const F: bool> Mul for Lanes<N, F> {
     type Output = Self;
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
@@ -88,7 +105,7 @@ impl<const N: usize> Mul for Lanes<N> {
     }
 }
 
-impl<const N: usize> Neg for Lanes<N> {
+impl<const N: usize, const F: bool> Neg for Lanes<N, F> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
@@ -96,28 +113,54 @@ impl<const N: usize> Neg for Lanes<N> {
     }
 }
 
-impl<const N: usize> Real for Lanes<N> {
+impl<const N: usize, const F: bool> Real for Lanes<N, F> {
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Lanes([x; N])
     }
     #[inline(always)]
     fn sin_cos6(q: &[Self; NJ]) -> ([Self; NJ], [Self; NJ]) {
+        if N == 1 {
+            // One state: the six joints side by side, as for `f64`.
+            let (s, c) = trig::sin_cos6(&q.map(|x| x.0[0]));
+            return (s.map(|x| Lanes([x; N])), c.map(|x| Lanes([x; N])));
+        }
         let (mut s, mut c) = ([Lanes([0.0; N]); NJ], [Lanes([0.0; N]); NJ]);
         for j in 0..NJ {
+            (s[j].0, c[j].0) = trig::kernel_n(&q[j].0);
+        }
+        // Per state, the same rule as `trig::sin_cos6`; the test runs on all
+        // lanes at once, without a branch per lane.
+        let mut far = [false; N];
+        for qj in q {
             for l in 0..N {
-                (s[j].0[l], c[j].0[l]) = trig::kernel(q[j].0[l]);
+                far[l] |= !(qj.0[l].abs() < trig::KERNEL_LIMIT);
             }
         }
-        // Per state, the same rule as `trig::sin_cos6`.
-        for l in 0..N {
-            if !q.iter().all(|qj| qj.0[l].abs() < trig::KERNEL_LIMIT) {
+        if far.iter().fold(false, |a, &b| a | b) {
+            for l in (0..N).filter(|&l| far[l]) {
                 for j in 0..NJ {
                     (s[j].0[l], c[j].0[l]) = q[j].0[l].sin_cos();
                 }
             }
         }
         (s, c)
+    }
+    #[inline(always)]
+    fn mul_add(a: Self, b: Self, c: Self) -> Self {
+        if F {
+            Lanes(std::array::from_fn(|i| a.0[i].mul_add(b.0[i], c.0[i])))
+        } else {
+            a * b + c
+        }
+    }
+    #[inline(always)]
+    fn mul_sub(a: Self, b: Self, c: Self) -> Self {
+        if F {
+            Lanes(std::array::from_fn(|i| a.0[i].mul_add(b.0[i], -c.0[i])))
+        } else {
+            a * b - c
+        }
     }
 }
 
@@ -149,7 +192,7 @@ impl<T: Real> V3<T> {
     }
     #[inline(always)]
     fn cross(self, b: Self) -> Self {
-        V3::new(self.y * b.z - self.z * b.y, self.z * b.x - self.x * b.z, self.x * b.y - self.y * b.x)
+        cross_m(7, self, b)
     }
 }
 
@@ -195,14 +238,21 @@ fn twist_mul<T: Real>(tw: Twist, v: V3<T>, transpose: bool) -> V3<T> {
     }
 }
 
-/// `on ? x·y : 0`, with `on` a constant after inlining.
+/// Σ x·y over the terms that are on, the later ones by [`Real::mul_add`]; the
+/// flags are constants after inlining, so the structurally zero products are
+/// never computed.
 #[inline(always)]
-fn term<T: Real>(on: bool, x: T, y: T) -> T {
-    if on {
-        x * y
-    } else {
-        T::splat(0.0)
+fn sum_of_products<T: Real, const K: usize>(terms: [(bool, T, T); K]) -> T {
+    let mut acc: Option<T> = None;
+    for (on, x, y) in terms {
+        if on {
+            acc = Some(match acc {
+                None => x * y,
+                Some(a) => T::mul_add(x, y, a),
+            });
+        }
     }
+    acc.unwrap_or(T::splat(0.0))
 }
 
 /// a × b for b with non-zero components `m` only (the others exactly zero);
@@ -211,9 +261,9 @@ fn term<T: Real>(on: bool, x: T, y: T) -> T {
 fn cross_m<T: Real>(m: u32, a: V3<T>, b: V3<T>) -> V3<T> {
     let (bx, by, bz) = (m & 1 != 0, m & 2 != 0, m & 4 != 0);
     V3::new(
-        term(bz, a.y, b.z) - term(by, a.z, b.y),
-        term(bx, a.z, b.x) - term(bz, a.x, b.z),
-        term(by, a.x, b.y) - term(bx, a.y, b.x),
+        sum_of_products([(by, -a.z, b.y), (bz, a.y, b.z)]),
+        sum_of_products([(bz, -a.x, b.z), (bx, a.z, b.x)]),
+        sum_of_products([(bx, -a.y, b.x), (by, a.x, b.y)]),
     )
 }
 
@@ -242,14 +292,14 @@ fn rx<const C: Code, T: Real>(tw: Twist, v: V3<T>) -> V3<T> {
 /// Q_iᵀ v = Rx(α)ᵀ Rz(θ)ᵀ v.
 #[inline(always)]
 fn q_t<const C: Code, T: Real>((s, c): (T, T), tw: Twist, v: V3<T>) -> V3<T> {
-    rx_t::<C, T>(tw, V3::new(c * v.x + s * v.y, c * v.y - s * v.x, v.z))
+    rx_t::<C, T>(tw, V3::new(T::mul_add(c, v.x, s * v.y), T::mul_sub(c, v.y, s * v.x), v.z))
 }
 
 /// Q_i v = Rz(θ) Rx(α) v.
 #[inline(always)]
 fn q_<const C: Code, T: Real>((s, c): (T, T), tw: Twist, v: V3<T>) -> V3<T> {
     let u = rx::<C, T>(tw, v);
-    V3::new(c * u.x - s * u.y, s * u.x + c * u.y, u.z)
+    V3::new(T::mul_sub(c, u.x, s * u.y), T::mul_add(s, u.x, c * u.y), u.z)
 }
 
 /// I_O v without the structurally zero off-diagonal products of code `C`.
@@ -259,25 +309,61 @@ fn i_o_mul<const C: Code, T: Real>(b: &Body, v: V3<T>) -> V3<T> {
     let i = |r: usize, c: usize| T::splat(b.i_o[r][c]);
     let (xy, xz, yz) = (m & 1 != 0, m & 2 != 0, m & 4 != 0);
     V3::new(
-        i(0, 0) * v.x + term(xy, i(0, 1), v.y) + term(xz, i(0, 2), v.z),
-        term(xy, i(1, 0), v.x) + i(1, 1) * v.y + term(yz, i(1, 2), v.z),
-        term(xz, i(2, 0), v.x) + term(yz, i(2, 1), v.y) + i(2, 2) * v.z,
+        sum_of_products([(xz, i(0, 2), v.z), (xy, i(0, 1), v.y), (true, i(0, 0), v.x)]),
+        sum_of_products([(yz, i(1, 2), v.z), (xy, i(1, 0), v.x), (true, i(1, 1), v.y)]),
+        sum_of_products([(yz, i(2, 1), v.y), (xz, i(2, 0), v.x), (true, i(2, 2), v.z)]),
     )
 }
 
-/// True when the recursion runs the code compiled for the structure of
-/// bodies 1–5 of the built-in M-16iB ([`RNEA_STRUCTURE`]); any other chain
+/// True when the recursion runs the code compiled for the structure of the
+/// built-in M-16iB: bodies 1–5 exactly ([`RNEA_STRUCTURE`]), body 6 within
+/// [`RNEA_BODY6`] (its twist, and r's zeros; any payload); any other chain
 /// runs the general code.
 #[inline(always)]
 pub fn is_specialised(c: &ChainBodies) -> bool {
+    let six = c.bodies[5].code;
     c.structure == const { pack(RNEA_STRUCTURE) }
+        && twist_of(six) == twist_of(RNEA_BODY6)
+        && six & !RNEA_BODY6 & !3 == 0
 }
 
-/// Motor torques τ (N·m): equal to [`crate::rnea::rnea`] to rounding.
+/// Motor torques τ (N·m): equal to [`crate::rnea::rnea`] to rounding. On a
+/// processor with AVX2 and FMA ([`fused`]) it runs code compiled for them, with
+/// fused multiply–adds; [`crate::batch`] decides the same way, so that the two
+/// agree bit for bit on any one machine.
 #[inline]
 pub fn rnea(c: &ChainBodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
     let arr = |v: &Vector6<f64>| -> [f64; NJ] { std::array::from_fn(|i| v[i]) };
+    #[cfg(target_arch = "x86_64")]
+    if fused() {
+        // SAFETY: the processor has AVX2 and FMA, checked by `fused`.
+        return Vector6::from(unsafe { rnea_fma(c, &arr(q), &arr(qd), &arr(qdd)) });
+    }
     Vector6::from(rnea_generic(c, &arr(q), &arr(qd), &arr(qdd)))
+}
+
+/// True when the processor has AVX2 and FMA, so that [`rnea`] and the batch
+/// run with fused multiply–adds (known at compile time under `-C target-cpu`
+/// of such a processor; else detected once and cached by the standard library).
+#[inline(always)]
+pub fn fused() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+/// [`rnea_generic`] on one state with fused multiply–adds.
+///
+/// # Safety
+/// The processor must have AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn rnea_fma(c: &ChainBodies, q: &[f64; NJ], qd: &[f64; NJ], qdd: &[f64; NJ]) -> [f64; NJ] {
+    let one = |x: &[f64; NJ]| x.map(|v| Lanes::<1, true>([v]));
+    rnea_generic(c, &one(q), &one(qd), &one(qdd)).map(|t| t.0[0])
 }
 
 /// τ for one state (`T = f64`) or several side by side (`T = Lanes<N>`).
@@ -286,7 +372,7 @@ pub fn rnea_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], qd: &[T; NJ], qdd: &[
     const S: [Code; 5] = RNEA_STRUCTURE;
     if is_specialised(c) {
         // The M-16iB's links 1–5, link 6 with any payload.
-        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, ANY, T>(c, q, qd, qdd)
+        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, T>(c, q, qd, qdd)
     } else {
         rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, T>(c, q, qd, qdd)
     }
@@ -355,7 +441,7 @@ impl<T: Real> Out<T> {
         } else {
             let (w_p, wd_p) = (self.w, self.wd);
             let u = V3::new(w_p.x, w_p.y, w_p.z + qd);
-            let ud = V3::new(wd_p.x + qd * w_p.y, wd_p.y - qd * w_p.x, wd_p.z + qdd);
+            let ud = V3::new(T::mul_add(qd, w_p.y, wd_p.x), T::mul_add(-qd, w_p.x, wd_p.y), wd_p.z + qdd);
             (q_t::<C, T>(sc, b.twist, u), q_t::<C, T>(sc, b.twist, ud))
         };
         let a = q_t::<C, T>(sc, b.twist, self.a_next);

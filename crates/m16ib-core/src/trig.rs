@@ -30,10 +30,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// sin and cos of six angles at once; the branch-free kernel vectorises.
 #[inline(always)]
 pub fn sin_cos6(x: &[f64; 6]) -> ([f64; 6], [f64; 6]) {
-    let (mut s, mut c) = ([0.0; 6], [0.0; 6]);
-    for i in 0..6 {
-        (s[i], c[i]) = kernel(x[i]);
-    }
+    let (mut s, mut c) = kernel_n(x);
     if !x.iter().all(|x| x.abs() < KERNEL_LIMIT) {
         for i in 0..6 {
             (s[i], c[i]) = x[i].sin_cos();
@@ -48,16 +45,26 @@ pub const KERNEL_LIMIT: f64 = 1e5;
 /// The reduction and series for |x| < [`KERNEL_LIMIT`], without branches.
 #[inline(always)]
 pub fn kernel(x: f64) -> (f64, f64) {
+    let (s, c) = kernel_n(&[x]);
+    (s[0], c[0])
+}
+
+/// [`kernel`] of `N` angles, each step on all of them at once (so that the
+/// steps compile to SIMD instructions, `N` lanes wide), the same operations
+/// per angle as one [`kernel`].
+#[inline(always)]
+pub fn kernel_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    let each = |f: &dyn Fn(usize) -> f64| -> [f64; N] { std::array::from_fn(f) };
     // k = round(2x/π) by the 1.5·2⁵² trick (no libm `round` on baseline x86-64);
     // the low bits of the shifted value are k mod 4.
-    let shifted = x * FRAC_2_PI + MAGIC;
-    let n = shifted.to_bits();
-    let k = shifted - MAGIC;
-    let r = (x - k * P1) - k * P23;
-    let r2 = r * r;
+    let shifted = each(&|i| x[i] * FRAC_2_PI + MAGIC);
+    let k = each(&|i| shifted[i] - MAGIC);
+    let r = each(&|i| (x[i] - k[i] * P1) - k[i] * P23);
+    let r2 = each(&|i| r[i] * r[i]);
     // Taylor coefficients (−1)ⁿ/(2n+1)! and (−1)ⁿ/(2n)!, summed by Estrin's
     // scheme in r², r⁴, r⁸ (a shorter chain of dependent operations than Horner's).
-    let (r4, r8) = (r2 * r2, r2 * r2 * (r2 * r2));
+    let r4 = each(&|i| r2[i] * r2[i]);
+    let r8 = each(&|i| r2[i] * r2[i] * (r2[i] * r2[i]));
     const S: [f64; 8] = [
         -1.0 / 6.0,
         1.0 / 120.0,
@@ -79,20 +86,31 @@ pub fn kernel(x: f64) -> (f64, f64) {
         1.0 / 20_922_789_888_000.0,
         -1.0 / 6_402_373_705_728_000.0,
     ];
-    let p = (S[0] + S[1] * r2) + r4 * (S[2] + S[3] * r2) + r8 * ((S[4] + S[5] * r2) + r4 * (S[6] + S[7] * r2));
-    let s = r + r * r2 * p;
-    let q =
-        (C[0] + C[1] * r2) + r4 * (C[2] + C[3] * r2) + r8 * ((C[4] + C[5] * r2) + r4 * (C[6] + C[7] * r2) + r8 * C[8]);
-    let c = 1.0 + r2 * q;
+    let s = each(&|i| {
+        let (r2, r4, r8) = (r2[i], r4[i], r8[i]);
+        let p = (S[0] + S[1] * r2) + r4 * (S[2] + S[3] * r2) + r8 * ((S[4] + S[5] * r2) + r4 * (S[6] + S[7] * r2));
+        r[i] + r[i] * r2 * p
+    });
+    let c = each(&|i| {
+        let (r2, r4, r8) = (r2[i], r4[i], r8[i]);
+        let q = (C[0] + C[1] * r2)
+            + r4 * (C[2] + C[3] * r2)
+            + r8 * ((C[4] + C[5] * r2) + r4 * (C[6] + C[7] * r2) + r8 * C[8]);
+        1.0 + r2 * q
+    });
     // Quadrant n mod 4 with bit masks: swap for odd n, flip the sign of sin
     // for n ∈ {2, 3} and of cos for n ∈ {1, 2}.
-    let swap = 0u64.wrapping_sub(n & 1);
-    let (sb, cb) = (s.to_bits(), c.to_bits());
-    let a = (sb & !swap) | (cb & swap);
-    let b = (cb & !swap) | (sb & swap);
-    let sign_s = (n & 2) << 62;
-    let sign_c = (n.wrapping_add(1) & 2) << 62;
-    (f64::from_bits(a ^ sign_s), f64::from_bits(b ^ sign_c))
+    let quadrant = |i: usize| -> (f64, f64) {
+        let n = shifted[i].to_bits();
+        let swap = 0u64.wrapping_sub(n & 1);
+        let (sb, cb) = (s[i].to_bits(), c[i].to_bits());
+        let a = (sb & !swap) | (cb & swap);
+        let b = (cb & !swap) | (sb & swap);
+        let sign_s = (n & 2) << 62;
+        let sign_c = (n.wrapping_add(1) & 2) << 62;
+        (f64::from_bits(a ^ sign_s), f64::from_bits(b ^ sign_c))
+    };
+    (each(&|i| quadrant(i).0), each(&|i| quadrant(i).1))
 }
 
 #[cfg(test)]

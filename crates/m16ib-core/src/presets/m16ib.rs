@@ -88,6 +88,10 @@ pub const RNEA_STRUCTURE: [Code; 5] = [
     1,
 ];
 
+/// Body 6 as the fast recursion is compiled for it: the twist 0 and r = (0, 0, b)
+/// of its DH row; any mρ and I_O (they hold the payload's, whatever it is).
+pub const RNEA_BODY6: Code = 0b100 << 2 | 0b111 << 5 | 0b111 << 8;
+
 /// The structure of the DH placements M_1 … M_5 that the mass matrix
 /// ([`crate::crba`]) is compiled for (codes as `spatial::placement_code` makes them):
 /// twists −90°, 0, 90°, −90°, 90°; p = (a, 0, b) with a ≠ 0 for rows 1–3 and

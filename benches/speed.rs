@@ -1,0 +1,141 @@
+//! The speed goals of issue #18, each printed as a ratio to its reference
+//! measured in the same run: `cargo bench --bench speed` (and the same with
+//! `RUSTFLAGS="-C target-cpu=native"`; `scripts/bench-speed.sh` runs both).
+//!
+//! - One state: `Robot::rnea` against Pinocchio's C++ `rnea` on the same 1000
+//!   states (`benches/pinocchio/bench.cpp`'s: `std::mt19937_64`, seed 20240616,
+//!   re-drawn here by [`m16ib_checks::Mt64`]), cycled through in the same order
+//!   with one torque summed per call, as `bench.cpp` does. Pinocchio's binary
+//!   (`target/bench-pinocchio/bench-native` and `target/bench-m16ib.urdf`, which
+//!   `scripts/bench-pinocchio.sh` builds and writes; `M16IB_PINOCCHIO_BENCH`
+//!   names another binary) runs right before criterion and right after it, 20
+//!   passes each; its figure is the best pass of both runs. Without the binary
+//!   the Pinocchio ratio is left out, saying so.
+//! - Throughput: `rnea_batch` over 100 000 states (those 1000 repeated) on one
+//!   thread and on two, against single `Robot::rnea` calls over the same states
+//!   into the same output slice.
+//!
+//! m16ib's figures are criterion's median estimates (read back from its
+//! `estimates.json` under `target/criterion-speed/<build>`).
+
+use criterion::{Criterion, Throughput};
+use m16ib_checks::pinocchio_bench_states;
+use m16ib_core::batch::{rnea_batch, simd_lanes};
+use m16ib_core::Robot;
+use nalgebra::Vector6;
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+
+/// The states Pinocchio's bench cycles through.
+const STATES: usize = 1000;
+/// States of one batch call: the 1000 repeated.
+const BATCH: usize = 100_000;
+
+fn benches(c: &mut Criterion, robot: &Robot, states: &[[Vector6<f64>; 4]]) {
+    let mut g = c.benchmark_group("speed");
+    g.throughput(Throughput::Elements(STATES as u64));
+    g.bench_function("rnea_1000_states", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for [q, qd, qdd, _] in states {
+                acc += robot.rnea(black_box(q), black_box(qd), black_box(qdd))[0];
+            }
+            acc
+        })
+    });
+    let flat = |k: usize| -> Vec<f64> { (0..BATCH).flat_map(|s| states[s % STATES][k].iter().copied()).collect() };
+    let (q, qd, qdd) = (flat(0), flat(1), flat(2));
+    let mut tau = vec![0.0; 6 * BATCH];
+    g.throughput(Throughput::Elements(BATCH as u64));
+    g.bench_function("single_calls_100k", |b| {
+        b.iter(|| {
+            for (k, t) in tau.chunks_exact_mut(6).enumerate() {
+                let row = |x: &[f64]| Vector6::from_column_slice(&x[6 * k..6 * k + 6]);
+                t.copy_from_slice(robot.rnea(&row(&q), &row(&qd), &row(&qdd)).as_slice());
+            }
+        })
+    });
+    for threads in [1, 2] {
+        g.bench_function(format!("rnea_batch_100k_{threads}_thread"), |b| {
+            b.iter(|| rnea_batch(robot, black_box(&q), &qd, &qdd, &mut tau, threads).unwrap())
+        });
+    }
+    g.finish();
+}
+
+/// Best `pinocchio rnea` figure (ns per call) of one run of Pinocchio's bench, or why there is none.
+fn pinocchio_rnea(root: &Path) -> Result<f64, String> {
+    let bin = std::env::var_os("M16IB_PINOCCHIO_BENCH")
+        .map_or_else(|| root.join("target/bench-pinocchio/bench-native"), PathBuf::from);
+    let urdf = root.join("target/bench-m16ib.urdf");
+    let out = std::process::Command::new(&bin)
+        .arg(&urdf)
+        .args(["--runs", "20"])
+        .output()
+        .map_err(|e| format!("{}: {e} (scripts/bench-pinocchio.sh builds it)", bin.display()))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    text.lines()
+        .find_map(|l| l.strip_prefix("pinocchio rnea ")?.split_whitespace().next()?.parse().ok())
+        .ok_or_else(|| format!("{} printed no `pinocchio rnea` line: {text}", bin.display()))
+}
+
+/// criterion's median estimate (ns per iteration) of `speed/NAME`.
+fn median_ns(out: &Path, name: &str) -> Option<f64> {
+    let text = std::fs::read_to_string(out.join("speed").join(name).join("new/estimates.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    v["median"]["point_estimate"].as_f64()
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let build = if cfg!(target_feature = "avx512f") {
+        "native-avx512"
+    } else if cfg!(target_feature = "avx2") {
+        "native-avx2"
+    } else {
+        "default"
+    };
+    let out = root.join("target/criterion-speed").join(build);
+    let benchmarking = std::env::args().any(|a| a == "--bench");
+    let robot = Robot::m16ib(2.0);
+    let states = pinocchio_bench_states(STATES);
+    let pin_before = if benchmarking { pinocchio_rnea(root) } else { Err("not benchmarking".into()) };
+    let mut c = Criterion::default().output_directory(&out).configure_from_args();
+    benches(&mut c, &robot, &states);
+    c.final_summary();
+    if !benchmarking {
+        return;
+    }
+    let pin_after = pinocchio_rnea(root);
+    println!(
+        "\nissue #18 figures, one run ({build} build: compiled for {}; rnea_batch runs {} lanes):",
+        if build == "default" { "x86-64" } else { "this CPU" },
+        simd_lanes()
+    );
+    let per = |name: &str, n: usize| median_ns(&out, name).map(|t| t / n as f64);
+    let Some(rnea) = per("rnea_1000_states", STATES) else {
+        println!("  (criterion left no estimates for speed/rnea_1000_states: run without a filter)");
+        return;
+    };
+    match (pin_before, pin_after) {
+        (Ok(a), Ok(b)) => {
+            let pin = a.min(b);
+            println!(
+                "  Robot::rnea {rnea:.1} ns per call; Pinocchio rnea {pin:.1} ns (best of {a:.1} before, {b:.1} after): {:.2}x faster",
+                pin / rnea
+            );
+        }
+        (Err(e), _) | (_, Err(e)) => println!("  Robot::rnea {rnea:.1} ns per call; no Pinocchio figure: {e}"),
+    }
+    if let Some(single) = per("single_calls_100k", BATCH) {
+        println!("  single calls over 100k states: {single:.2} ns per state");
+        for threads in [1, 2] {
+            if let Some(t) = per(&format!("rnea_batch_100k_{threads}_thread"), BATCH) {
+                println!(
+                    "  rnea_batch, {threads} thread(s): {t:.2} ns per state, {:.2}x the states per second of single calls",
+                    single / t
+                );
+            }
+        }
+    }
+}
