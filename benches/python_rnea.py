@@ -4,6 +4,9 @@
 
 Measures (best of several repeats):
   * rnea over N = 1,000,000 states in one call, in ns per state;
+  * the same over 10,000 states in one call, to set beside the Rust batch's
+    per-state time of the same run of scripts/bench-speed.sh (criterion's
+    `speed/rnea_batch_10k_2_thread`: both use both cores);
   * the per-call time for one state ((6,) arrays), in ns per call;
   * the same per-call time of Pinocchio's `pinocchio.rnea` on the same arm,
     when `pinocchio` is importable (pip install pin, in a throwaway venv: it is
@@ -79,6 +82,10 @@ def main():
     batch = best_ns(lambda: robot.rnea(q, qd, qdd), number=1) / n
     batch_cpu = cpu_ns(lambda: robot.rnea(q, qd, qdd), number=1) / n
     print(f"rnea, {n} states in one call: {batch:8.1f} ns/state wall, {batch_cpu:8.1f} ns/state CPU (all threads)")
+    m = min(n, 10_000)
+    q5, qd5, qdd5 = q[:m].copy(), qd[:m].copy(), qdd[:m].copy()
+    batch5 = best_ns(lambda: robot.rnea(q5, qd5, qdd5), number=5, repeat=20) / m
+    print(f"rnea, {m} states in one call: {batch5:8.1f} ns/state wall")
 
     q1, qd1, qdd1 = q[0].copy(), qd[0].copy(), qdd[0].copy()
     single = best_ns(lambda: robot.rnea(q1, qd1, qdd1), number=args.calls)
@@ -97,6 +104,7 @@ def main():
     pin_single = best_ns(lambda: pin.rnea(model, data, q1, qd1, qdd1), number=args.calls)
     pin_cpu = cpu_ns(lambda: pin.rnea(model, data, q1, qd1, qdd1), number=args.calls)
     print(f"pinocchio {pin.__version__} rnea, one state per call: {pin_single:8.1f} ns/call wall, {pin_cpu:8.1f} ns/call CPU")
+    print(f"ratio: m16ib rnea one call {pin_single / single:.2f}x faster than pinocchio.rnea (wall), {pin_cpu / single_cpu:.2f}x (CPU)")
     k = min(n, 10_000)
     diff = max(np.abs(pin.rnea(model, data, q[j], qd[j], qdd[j]) - robot.rnea(q[j], qd[j], qdd[j])).max()
                for j in range(k))

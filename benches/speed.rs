@@ -11,12 +11,16 @@
 //!   names another binary) runs right before criterion and right after it, 20
 //!   passes each; its figure is the best pass of both runs. Without the binary
 //!   the Pinocchio ratio is left out, saying so.
-//! - Throughput: `rnea_batch` over 100 000 states (those 1000 repeated) on one
+//! - Throughput: `rnea_batch` over 10 000 states (those 1000 repeated) on one
 //!   thread and on two, against single `Robot::rnea` calls over the same states
 //!   into the same output slice.
 //!
-//! m16ib's figures are criterion's median estimates (read back from its
-//! `estimates.json` under `target/criterion-speed/<build>`).
+//! m16ib's figures are criterion's fastest sample (its `sample.json` under
+//! `target/criterion-speed/<build>`), the measure of Pinocchio's figure (its
+//! fastest pass): on a shared machine the median also counts the time the
+//! other jobs took the core; it is printed beside it. The flops per
+//! state are counted by running the recursion once on [`Flop`], a number that
+//! counts its own operations (a fused multiply–add as 2).
 
 use criterion::{Criterion, Throughput};
 use m16ib_checks::pinocchio_bench_states;
@@ -28,8 +32,8 @@ use std::path::{Path, PathBuf};
 
 /// The states Pinocchio's bench cycles through.
 const STATES: usize = 1000;
-/// States of one batch call: the 1000 repeated.
-const BATCH: usize = 100_000;
+/// States of one batch call: the 1000 repeated (1.4 MB of inputs and output, within L2).
+const BATCH: usize = 10_000;
 
 fn benches(c: &mut Criterion, robot: &Robot, states: &[[Vector6<f64>; 4]]) {
     let mut g = c.benchmark_group("speed");
@@ -47,7 +51,7 @@ fn benches(c: &mut Criterion, robot: &Robot, states: &[[Vector6<f64>; 4]]) {
     let (q, qd, qdd) = (flat(0), flat(1), flat(2));
     let mut tau = vec![0.0; 6 * BATCH];
     g.throughput(Throughput::Elements(BATCH as u64));
-    g.bench_function("single_calls_100k", |b| {
+    g.bench_function("single_calls_10k", |b| {
         b.iter(|| {
             for (k, t) in tau.chunks_exact_mut(6).enumerate() {
                 let row = |x: &[f64]| Vector6::from_column_slice(&x[6 * k..6 * k + 6]);
@@ -56,11 +60,75 @@ fn benches(c: &mut Criterion, robot: &Robot, states: &[[Vector6<f64>; 4]]) {
         })
     });
     for threads in [1, 2] {
-        g.bench_function(format!("rnea_batch_100k_{threads}_thread"), |b| {
+        g.bench_function(format!("rnea_batch_10k_{threads}_thread"), |b| {
             b.iter(|| rnea_batch(robot, black_box(&q), &qd, &qdd, &mut tau, threads).unwrap())
         });
     }
     g.finish();
+}
+
+thread_local!(static FLOPS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) });
+
+/// An `f64` that counts the floating-point operations done on it (sign flips are free).
+#[derive(Clone, Copy)]
+struct Flop(f64);
+
+fn count(n: u64) {
+    FLOPS.with(|c| c.set(c.get() + n));
+}
+
+macro_rules! flop_op {
+    ($tr:ident, $f:ident, $op:tt, $tra:ident, $fa:ident) => {
+        impl std::ops::$tr for Flop {
+            type Output = Flop;
+            fn $f(self, o: Flop) -> Flop {
+                count(1);
+                Flop(self.0 $op o.0)
+            }
+        }
+        impl std::ops::$tra for Flop {
+            fn $fa(&mut self, o: Flop) {
+                *self = *self $op o;
+            }
+        }
+    };
+}
+flop_op!(Add, add, +, AddAssign, add_assign);
+flop_op!(Sub, sub, -, SubAssign, sub_assign);
+flop_op!(Mul, mul, *, MulAssign, mul_assign);
+
+impl std::ops::Neg for Flop {
+    type Output = Flop;
+    fn neg(self) -> Flop {
+        Flop(-self.0)
+    }
+}
+
+/// Floating-point operations of `trig::kernel` on one angle (counted by hand:
+/// reduction 8, r⁴ and r⁸ 4, the sine's series 17, the cosine's 18).
+const KERNEL_FLOPS: u64 = 47;
+
+impl m16ib_core::rnea_fast::Real for Flop {
+    fn splat(x: f64) -> Flop {
+        Flop(x)
+    }
+    fn sin_cos6(q: &[Flop; 6]) -> ([Flop; 6], [Flop; 6]) {
+        count(6 * KERNEL_FLOPS);
+        let (s, c) = m16ib_core::trig::sin_cos6(&q.map(|x| x.0));
+        (s.map(Flop), c.map(Flop))
+    }
+    fn mul_add(a: Flop, b: Flop, c: Flop) -> Flop {
+        count(2);
+        Flop(a.0 * b.0 + c.0)
+    }
+}
+
+/// Floating-point operations of one `Robot::rnea` call on the M-16iB (sin/cos included).
+fn flops_per_state(robot: &Robot) -> u64 {
+    let x = [Flop(0.3); 6];
+    FLOPS.with(|c| c.set(0));
+    m16ib_core::rnea_fast::rnea_generic(robot.bodies(), &x, &x, &x);
+    FLOPS.with(|c| c.get())
 }
 
 /// Best `pinocchio rnea` figure (ns per call) of one run of Pinocchio's bench, or why there is none.
@@ -79,11 +147,17 @@ fn pinocchio_rnea(root: &Path) -> Result<f64, String> {
         .ok_or_else(|| format!("{} printed no `pinocchio rnea` line: {text}", bin.display()))
 }
 
-/// criterion's median estimate (ns per iteration) of `speed/NAME`.
-fn median_ns(out: &Path, name: &str) -> Option<f64> {
-    let text = std::fs::read_to_string(out.join("speed").join(name).join("new/estimates.json")).ok()?;
-    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-    v["median"]["point_estimate"].as_f64()
+/// criterion's fastest sample of `speed/NAME` (ns per iteration), the measure
+/// of Pinocchio's bench (its best pass), and its median estimate.
+fn best_and_median_ns(out: &Path, name: &str) -> Option<(f64, f64)> {
+    let read = |file: &str| -> Option<serde_json::Value> {
+        serde_json::from_str(&std::fs::read_to_string(out.join("speed").join(name).join("new").join(file)).ok()?).ok()
+    };
+    let (sample, estimates) = (read("sample.json")?, read("estimates.json")?);
+    let (iters, times) = (sample["iters"].as_array()?, sample["times"].as_array()?);
+    let best =
+        iters.iter().zip(times).filter_map(|(i, t)| Some(t.as_f64()? / i.as_f64()?)).fold(f64::INFINITY, f64::min);
+    Some((best, estimates["median"]["point_estimate"].as_f64()?))
 }
 
 fn main() {
@@ -112,7 +186,11 @@ fn main() {
         if build == "default" { "x86-64" } else { "this CPU" },
         simd_lanes()
     );
-    let per = |name: &str, n: usize| median_ns(&out, name).map(|t| t / n as f64);
+    let per = |name: &str, n: usize| {
+        let (best, median) = best_and_median_ns(&out, name)?;
+        println!("  ({name}: fastest sample {:.2} ns per state, median {:.2})", best / n as f64, median / n as f64);
+        Some(best / n as f64)
+    };
     let Some(rnea) = per("rnea_1000_states", STATES) else {
         println!("  (criterion left no estimates for speed/rnea_1000_states: run without a filter)");
         return;
@@ -127,13 +205,20 @@ fn main() {
         }
         (Err(e), _) | (_, Err(e)) => println!("  Robot::rnea {rnea:.1} ns per call; no Pinocchio figure: {e}"),
     }
-    if let Some(single) = per("single_calls_100k", BATCH) {
-        println!("  single calls over 100k states: {single:.2} ns per state");
+    let flops = flops_per_state(&robot) as f64;
+    println!(
+        "  {flops} flops per state (sin/cos {} of them): {:.1} GFLOP/s in one call",
+        6 * KERNEL_FLOPS,
+        flops / rnea
+    );
+    if let Some(single) = per("single_calls_10k", BATCH) {
+        println!("  single calls over 10k states: {single:.2} ns per state");
         for threads in [1, 2] {
-            if let Some(t) = per(&format!("rnea_batch_100k_{threads}_thread"), BATCH) {
+            if let Some(t) = per(&format!("rnea_batch_10k_{threads}_thread"), BATCH) {
                 println!(
-                    "  rnea_batch, {threads} thread(s): {t:.2} ns per state, {:.2}x the states per second of single calls",
-                    single / t
+                    "  rnea_batch, {threads} thread(s): {t:.2} ns per state, {:.2}x the states per second of single calls, {:.1} GFLOP/s",
+                    single / t,
+                    flops / t
                 );
             }
         }

@@ -133,8 +133,8 @@ impl<const N: usize, const F: bool> Real for Lanes<N, F> {
         // lanes at once, without a branch per lane.
         let mut far = [false; N];
         for qj in q {
-            for l in 0..N {
-                far[l] |= !(qj.0[l].abs() < trig::KERNEL_LIMIT);
+            for (f, x) in far.iter_mut().zip(&qj.0) {
+                *f |= (x.abs() >= trig::KERNEL_LIMIT) | x.is_nan();
             }
         }
         if far.iter().fold(false, |a, &b| a | b) {
