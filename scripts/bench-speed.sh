@@ -49,6 +49,8 @@ if [ "$python" = 1 ]; then
     VENV="${M16IB_BENCH_VENV:-target/bench-venv}"
     site=$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["platlib"])')
     echo "# Python: benches/python_rnea.py with Pinocchio from $site" | tee -a "$log"
-    PYTHONPATH="$site" .venv/bin/python benches/python_rnea.py | tee -a "$log"
+    # The wheel's modules live under cmeel.prefix (a .pth file, which PYTHONPATH skips, points there).
+    pyver=$("$VENV/bin/python" -c 'import sys; print(f"python{sys.version_info[0]}.{sys.version_info[1]}")')
+    PYTHONPATH="$site/cmeel.prefix/lib/$pyver/site-packages:$site" .venv/bin/python benches/python_rnea.py | tee -a "$log"
 fi
 echo "# all of it in $log"
