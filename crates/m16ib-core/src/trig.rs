@@ -138,7 +138,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     // One test for a NaN, an infinity, a huge argument or both zero (the sum of two
     // values below 1e300 cannot overflow).
     let sum = ax + ay;
-    if !(sum < 1e300) || sum == 0.0 {
+    if sum.is_nan() || sum >= 1e300 || sum == 0.0 {
         return y.atan2(x);
     }
     let steep = ay > ax;
