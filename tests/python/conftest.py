@@ -30,27 +30,39 @@ def random_states(rng, robot, n):
     return rng.uniform(robot.q_min, robot.q_max, size=(n, 6))
 
 
-def releases_the_gil(fn):
+def releases_the_gil(fn, attempts=3):
     """Times fn(), then runs it again in another thread while this thread keeps
     running Python, and asserts that this thread's longest pause is much
     shorter than the call (so the call released the GIL). Returns the threaded
-    call's result."""
+    call's result.
+
+    The call should take about half a second (at least 0.1 s): the machine's scheduler alone can pause a
+    thread for tens of milliseconds, so a shorter call cannot tell a held GIL
+    from a busy machine. A pause that long is retried (up to `attempts` runs);
+    a call that holds the GIL fails every one of them."""
     import threading
     import time
 
     t0 = time.perf_counter()
     fn()
     duration = time.perf_counter() - t0
-    done = []
-    worker = threading.Thread(target=lambda: done.append(fn()))
-    worker.start()
-    last, pause = time.perf_counter(), 0.0
-    while worker.is_alive():
-        now = time.perf_counter()
-        pause, last = max(pause, now - last), now
-    worker.join()
-    assert pause < 0.5 * duration, (pause, duration)
-    return done[0]
+    assert duration >= 0.1, f"the call takes {duration:.3f} s; give it more work (about 0.5 s)"
+    pauses = []
+    for _ in range(attempts):
+        done = []
+        worker = threading.Thread(target=lambda: done.append(fn()))
+        # The clock starts before start(): a worker that takes the GIL at once and
+        # keeps it stalls this thread inside start() already.
+        last, pause = time.perf_counter(), 0.0
+        worker.start()
+        while worker.is_alive():
+            now = time.perf_counter()
+            pause, last = max(pause, now - last), now
+        worker.join()
+        if pause < 0.5 * duration:
+            return done[0]
+        pauses.append(pause)
+    raise AssertionError(f"this thread paused {pauses} s beside a {duration:.3f} s call")
 
 
 REPO = pathlib.Path(__file__).resolve().parents[2]

@@ -315,10 +315,17 @@ def test_package_ships_type_stubs():
         assert name in stub
 
 
+def test_the_gil_check_catches_a_call_that_holds_it(rng):
+    """The check itself can fail: list.sort runs in C without releasing the GIL."""
+    values = rng.random(1_500_000).tolist()
+    with pytest.raises(AssertionError, match="paused"):
+        releases_the_gil(lambda: sorted(values))
+
+
 def test_batch_rnea_releases_the_gil(robot, rng):
     """While a large batch runs in another thread, this thread keeps running
     Python: its longest pause is much shorter than the call."""
-    n = 400_000
+    n = 1_200_000  # about 0.5 s
     q = random_states(rng, robot, n)
     assert releases_the_gil(lambda: robot.rnea(q, q, q)).shape == (n, 6)
 

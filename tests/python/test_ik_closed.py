@@ -62,7 +62,12 @@ def test_ik_all_batch_equals_per_pose_calls(robot, rng):
         assert np.isnan(qs[k][~valid[k]]).all()
     # The unreachable pose: all NaN, nothing valid, no exception.
     assert not valid[300].any() and np.isnan(qs[300]).all()
-    assert releases_the_gil(lambda: robot.ik_all_batch(np.repeat(poses[:1], 20000, axis=0)))
+
+
+def test_ik_all_batch_releases_the_gil(robot):
+    poses = np.repeat(robot.fk(np.zeros(6))[None], 300_000, axis=0)
+    qs, valid = releases_the_gil(lambda: robot.ik_all_batch(poses))
+    assert qs.shape == (300_000, 8, 6) and valid.any(axis=1).all()
 
 
 def test_errors(robot):

@@ -100,7 +100,7 @@ def test_gains_and_substeps_are_used(traj, sim):
 
 
 def test_simulate_releases_the_gil(traj):
-    assert releases_the_gil(lambda: m16ib.simulate(traj, substeps=400)).err.shape == (251, 6)
+    assert releases_the_gil(lambda: m16ib.simulate(traj, substeps=1500)).err.shape == (251, 6)
 
 
 @pytest.mark.parametrize(
