@@ -3,7 +3,7 @@
 #
 #   scripts/test-python.sh [pytest args...]
 #
-# Needs only python3 (≥ 3.9, with venv and pip) and cargo: it creates .venv
+# Needs only python3 (≥ 3.10, with venv and pip) and cargo: it creates .venv
 # if missing, installs maturin, numpy and pytest from PyPI into it, builds and
 # installs ./crates/m16ib-py exactly as a user would (`pip install`, release
 # build), then runs `pytest tests/python`.
