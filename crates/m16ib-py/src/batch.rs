@@ -43,21 +43,111 @@ where
     })
 }
 
+/// The row an error names, to keep the lowest of several chunks'.
+pub trait AtRow: Send {
+    /// The row.
+    fn at_row(&self) -> usize;
+}
+
+impl AtRow for BadRow {
+    fn at_row(&self) -> usize {
+        self.row
+    }
+}
+
+impl AtRow for Stop {
+    fn at_row(&self) -> usize {
+        self.row()
+    }
+}
+
 /// Calls `kernel(first_row, rows)` on consecutive chunks of up to 1024 rows of
 /// `out` (rows of `width` values), across the rayon pool when there are at
 /// least [`PARALLEL_THRESHOLD`] rows. Returns the lowest refused row.
-pub fn for_each_chunk<F>(width: usize, out: &mut [f64], kernel: F) -> Result<(), BadRow>
+pub fn for_each_chunk<E: AtRow, F>(width: usize, out: &mut [f64], kernel: F) -> Result<(), E>
 where
-    F: Fn(usize, &mut [f64]) -> Result<(), BadRow> + Sync,
+    F: Fn(usize, &mut [f64]) -> Result<(), E> + Sync,
 {
     let n = out.len() / width;
     let chunk = |c: usize, rows: &mut [f64]| kernel(c * CHUNK, rows).err();
     let first = if n >= PARALLEL_THRESHOLD {
-        out.par_chunks_mut(width * CHUNK).enumerate().filter_map(|(c, rows)| chunk(c, rows)).min_by_key(|e| e.row)
+        out.par_chunks_mut(width * CHUNK).enumerate().filter_map(|(c, rows)| chunk(c, rows)).min_by_key(|e| e.at_row())
     } else {
         out.chunks_mut(width * CHUNK).enumerate().find_map(|(c, rows)| chunk(c, rows))
     };
     first.map_or(Ok(()), Err)
+}
+
+/// Runs `kernel(input rows, output rows)` over the N states of `inputs`
+/// (row-major (N, 6) slices, named) into `out` (`width` values per state),
+/// chunk by chunk of 1024 states, across the rayon pool from
+/// [`PARALLEL_THRESHOLD`] states. Each chunk's input rows are checked for NaN
+/// and infinity before the kernel sees them, and its results after (an
+/// overflow of `out_name`), while they are in cache. Returns the lowest
+/// refused row (named after the first input at fault), or the kernel's error.
+pub fn checked_chunks<const K: usize>(
+    inputs: &[(&'static str, &[f64]); K],
+    width: usize,
+    out: &mut [f64],
+    out_name: &'static str,
+    kernel: impl Fn([&[f64]; K], &mut [f64]) -> Result<(), Stop> + Sync,
+) -> Result<(), Stop> {
+    for_each_chunk(width, out, |first, rows| {
+        let n = rows.len() / width;
+        let ins: [&[f64]; K] = std::array::from_fn(|i| &inputs[i].1[6 * first..6 * (first + n)]);
+        // `min_by_key` keeps the first of equal rows: the first input at fault.
+        let bad = (0..K).filter_map(|i| first_non_finite(ins[i], 6).map(|k| (k, i))).min_by_key(|&(k, _)| k);
+        if let Some((k, i)) = bad {
+            return Err(Stop::Row(BadRow::input(first + k, inputs[i].0)));
+        }
+        kernel(ins, rows)?;
+        match first_non_finite(rows, width) {
+            Some(k) => Err(Stop::Row(BadRow::overflow(first + k, out_name))),
+            None => Ok(()),
+        }
+    })
+}
+
+/// Why a batch stopped.
+#[derive(Debug)]
+pub enum Stop {
+    /// A row of an input, or of the result, is not finite.
+    Row(BadRow),
+    /// The core refused the slices (their lengths are checked before: an internal error).
+    Core(m16ib_core::Error),
+}
+
+impl Stop {
+    fn row(&self) -> usize {
+        match self {
+            Stop::Row(e) => e.row,
+            Stop::Core(_) => 0,
+        }
+    }
+}
+
+impl From<BadRow> for Stop {
+    fn from(e: BadRow) -> Self {
+        Stop::Row(e)
+    }
+}
+
+/// The first row (of `width` values) of `x` that holds a NaN or an infinity.
+/// The whole slice is tested first without a branch per value (it vectorises).
+#[inline]
+pub fn first_non_finite(x: &[f64], width: usize) -> Option<usize> {
+    const EXP: u64 = 0x7ff0_0000_0000_0000; // all exponent bits set: an infinity or a NaN
+    if x.iter().fold(false, |bad, v| bad | (v.to_bits() & EXP == EXP)) {
+        x.chunks_exact(width).position(|r| !r.iter().all(|v| v.is_finite()))
+    } else {
+        None
+    }
+}
+
+/// Row k of a row-major (N, 6) slice, as a joint vector.
+#[inline]
+pub fn row(x: &[f64], k: usize) -> nalgebra::Vector6<f64> {
+    nalgebra::Vector6::from_column_slice(&x[6 * k..6 * k + 6])
 }
 
 /// Row k of a row-major (N, 6) slice of input `name`, refused when not finite.
@@ -82,23 +172,3 @@ pub fn put(out: &mut [f64], values: &[f64], k: usize, name: &'static str) -> Res
     }
 }
 
-/// The first row holding a NaN or an infinity in any of `inputs` (row-major
-/// (N, 6) slices of equal length), named after the first input at fault.
-pub fn first_bad_row(inputs: &[(&'static str, &[f64])]) -> Result<(), BadRow> {
-    // `min_by_key` keeps the first of equal rows: the first input at fault.
-    match inputs.iter().filter_map(|&(name, x)| first_non_finite_row(x).map(|k| (k, name))).min_by_key(|&(k, _)| k) {
-        Some((k, name)) => Err(BadRow::input(k, name)),
-        None => Ok(()),
-    }
-}
-
-/// The first row of a row-major (N, 6) slice that is not finite; in parallel for large N.
-pub fn first_non_finite_row(x: &[f64]) -> Option<usize> {
-    let n = x.len() / 6;
-    let bad = |k: usize| !x[6 * k..6 * k + 6].iter().all(|v| v.is_finite());
-    if n >= PARALLEL_THRESHOLD {
-        (0..n).into_par_iter().with_min_len(CHUNK).find_first(|&k| bad(k))
-    } else {
-        (0..n).find(|&k| bad(k))
-    }
-}

@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 use crate::arrays::{
     fast6, matrix3, new_array, rows3, rows4, rows6, same_shape, shaped, value_error, vector3, vector6, zeros, States,
 };
-use crate::batch::{first_bad_row, first_non_finite_row, for_each_row, put, row6, BadRow};
+use crate::batch::{checked_chunks, for_each_row, put, row, row6, BadRow, Stop};
 use crate::core_error;
 use crate::options::{ik_options, real};
 
@@ -86,50 +86,11 @@ fn finite6(name: &str, v: Vector6<f64>) -> PyResult<Vector6<f64>> {
 const DYN_WIDTH: usize = NJ + NM * 7 * 3;
 
 impl PyRobot {
-    /// Runs a kernel of q on a (6,) or (N, 6) input: the result has shape
-    /// `out_shape` per state, with N in front for a batch.
-    fn map_q<'py, const W: usize>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        out_shape: &[usize],
-        out_name: &'static str,
-        kernel: impl Fn(&Robot, &Vector6<f64>) -> [f64; W] + Sync,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let robot = &self.robot;
-        if let Some(v) = fast6(q) {
-            let v = kernel(robot, &finite6("q", v)?);
-            if !v.iter().all(|x| x.is_finite()) {
-                return Err(value_error(out_name, "the result is not finite: q is too large"));
-            }
-            return Ok(new_array(py, out_shape, v.to_vec())?.into_any());
-        }
-        let q = States::new(q, "q")?;
-        match q.batch {
-            None => {
-                let v = kernel(robot, &finite6("q", q.single())?);
-                if !v.iter().all(|x| x.is_finite()) {
-                    return Err(value_error(out_name, "the result is not finite: q is too large"));
-                }
-                Ok(new_array(py, out_shape, v.to_vec())?.into_any())
-            }
-            Some(n) => {
-                let x = q.rows()?;
-                let shape: Vec<usize> = std::iter::once(n).chain(out_shape.iter().copied()).collect();
-                let out = zeros(py, &shape)?;
-                // SAFETY: `out` is new and no other reference to its data exists.
-                let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
-                py.detach(|| for_each_row(W, o, |k, row| put(row, &kernel(robot, &row6(x, k, "q")?), k, out_name)))
-                    .map_err(|e| bad_row_error(e, &[("q", x)]))?;
-                Ok(out.into_any())
-            }
-        }
-    }
-
-    /// Runs a dynamics function of K joint arrays of one shape, (6,) or (N, 6),
-    /// named `args[i].0`: `single` on one state, `batch` (GIL released) on the
-    /// row-major rows of a batch, each state's result `out_shape` (W values).
-    /// Checks the robot's inertial data first, every input row for NaN and
+    /// Runs a function of K joint arrays of one shape, (6,) or (N, 6), named
+    /// `args[i].0`: `single` on one state; on a batch (the GIL released,
+    /// [`checked_chunks`]) `batch` on each chunk's rows, or `single` row by
+    /// row when there is none. Each state's result has `out_shape` (W values),
+    /// with N in front for a batch. Every input row is checked for NaN and
     /// infinity (the lowest bad row, named after its argument), and every
     /// result for finiteness (a `ValueError` naming `out_name`).
     fn map_states<'py, const K: usize, const W: usize>(
@@ -138,11 +99,10 @@ impl PyRobot {
         args: [(&'static str, &Bound<'py, PyAny>); K],
         out_name: &'static str,
         out_shape: &[usize],
-        single: impl Fn(&Robot, &[Vector6<f64>; K]) -> [f64; W],
-        batch: impl FnOnce(&Robot, [&[f64]; K], &mut [f64]) -> Result<(), Failure> + Send,
+        single: impl Fn(&Robot, &[Vector6<f64>; K]) -> [f64; W] + Sync,
+        batch: Option<Batch<K>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let robot = &self.robot;
-        robot.check_dynamics().map_err(core_error)?;
         let one = |v: [Vector6<f64>; K]| -> PyResult<Bound<'py, PyAny>> {
             let mut x = [Vector6::zeros(); K];
             for (i, (name, _)) in args.iter().enumerate() {
@@ -150,9 +110,13 @@ impl PyRobot {
             }
             let r = single(robot, &x);
             if !r.iter().all(|x| x.is_finite()) {
-                return Err(value_error(out_name, "the result is not finite: the inputs are too large"));
+                let why = if K == 1 { format!("{} is too large", args[0].0) } else { "the inputs are too large".into() };
+                return Err(value_error(out_name, format!("the result is not finite: {why}")));
             }
-            Ok(new_array(py, out_shape, r.to_vec())?.into_any())
+            Ok(match out_shape {
+                [_] => PyArray1::from_slice(py, &r).into_any(),
+                _ => new_array(py, out_shape, r.to_vec())?.into_any(),
+            })
         };
         let fast: [Option<Vector6<f64>>; K] = std::array::from_fn(|i| fast6(args[i].1));
         if fast.iter().all(Option::is_some) {
@@ -179,29 +143,42 @@ impl PyRobot {
         // SAFETY: `out` is new and no other reference to its data exists.
         let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
         py.detach(|| {
-            first_bad_row(&named).map_err(Failure::Row)?;
-            batch(robot, rows, &mut *o)?;
-            // Rows of 6 values: W / 6 of them per state.
-            match first_non_finite_row(o) {
-                Some(k) => Err(Failure::Row(BadRow::overflow(k / (W / NJ), out_name))),
-                None => Ok(()),
-            }
+            checked_chunks(&named, W, o, out_name, |ins, rows| match batch {
+                Some(f) => f(robot, ins, rows).map_err(Stop::Core),
+                None => {
+                    for (k, r) in rows.chunks_exact_mut(W).enumerate() {
+                        r.copy_from_slice(&single(robot, &std::array::from_fn(|i| row(ins[i], k))));
+                    }
+                    Ok(())
+                }
+            })
         })
         .map_err(|e| match e {
-            Failure::Row(e) => bad_row_error(e, &named),
-            Failure::Core(e) => internal(e),
+            Stop::Row(e) => bad_row_error(e, &named),
+            Stop::Core(e) => internal(e),
         })?;
         Ok(out.into_any())
     }
+
+    /// [`Self::map_states`] for a function of the robot's dynamics: refused
+    /// first, naming the links, when the robot lacks inertial data.
+    fn map_dynamics<'py, const K: usize, const W: usize>(
+        &self,
+        py: Python<'py>,
+        args: [(&'static str, &Bound<'py, PyAny>); K],
+        out_name: &'static str,
+        out_shape: &[usize],
+        single: impl Fn(&Robot, &[Vector6<f64>; K]) -> [f64; W] + Sync,
+        batch: Option<Batch<K>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.robot.check_dynamics().map_err(core_error)?;
+        self.map_states(py, args, out_name, out_shape, single, batch)
+    }
 }
 
-/// Why a batch of [`PyRobot::map_states`] stopped.
-enum Failure {
-    /// A row of an input, or of the result, is not finite.
-    Row(BadRow),
-    /// The core refused the slices (their lengths are checked before: an internal error).
-    Core(m16ib_core::Error),
-}
+/// A core batch function on the row-major rows of K inputs, into the output rows
+/// (one thread: [`PyRobot::map_states`] splits the work).
+type Batch<const K: usize> = fn(&Robot, [&[f64]; K], &mut [f64]) -> m16ib_core::Result<()>;
 
 #[pymethods]
 impl PyRobot {
@@ -551,7 +528,7 @@ impl PyRobot {
     ///     (4, 4) or (N, 4, 4) homogeneous transform [[Q, p], [0, 1]]: rotation Q
     ///     of F_7 and position p of its origin O_7 (m), both in the base frame.
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.map_q(py, q, &[4, 4], "fk", |r, q| rows4(&r.fk(q).to_homogeneous()))
+        self.map_states(py, [("q", q)], "fk", &[4, 4], |r, [q]| rows4(&r.fk(q).to_homogeneous()), None)
     }
 
     /// Geometric Jacobian of O_7: the twist [ω; v] of F_7 (base frame) is J(θ) θ̇.
@@ -563,7 +540,7 @@ impl PyRobot {
     ///     (6, 6) or (N, 6, 6): rows ω (rad/s per rad/s) then v (m/s per rad/s),
     ///     column i for joint i.
     fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.map_q(py, q, &[6, 6], "jacobian", |r, q| rows6(&r.jacobian(q)))
+        self.map_states(py, [("q", q)], "jacobian", &[6, 6], |r, [q]| rows6(&r.jacobian(q)), None)
     }
 
     /// Inverse kinematics by the projected resolved-motion-rate algorithm.
@@ -702,47 +679,14 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let robot = &self.robot;
-        robot.check_dynamics().map_err(core_error)?;
-        if let (Some(a), Some(b), Some(c)) = (fast6(q), fast6(qd), fast6(qdd)) {
-            let tau = robot.rnea(&finite6("q", a)?, &finite6("qd", b)?, &finite6("qdd", c)?);
-            if !tau.iter().all(|x| x.is_finite()) {
-                return Err(value_error("rnea", "the torques are not finite: the inputs are too large"));
-            }
-            return Ok(PyArray1::from_slice(py, tau.as_slice()).into_any());
-        }
-        let (q, qd, qdd) = (States::new(q, "q")?, States::new(qd, "qd")?, States::new(qdd, "qdd")?);
-        same_shape("q", &q, "qd", &qd)?;
-        same_shape("q", &q, "qdd", &qdd)?;
-        match q.batch {
-            None => {
-                let tau = robot.rnea(
-                    &finite6("q", q.single())?,
-                    &finite6("qd", qd.single())?,
-                    &finite6("qdd", qdd.single())?,
-                );
-                if !tau.iter().all(|x| x.is_finite()) {
-                    return Err(value_error("rnea", "the torques are not finite: the inputs are too large"));
-                }
-                Ok(PyArray1::from_slice(py, tau.as_slice()).into_any())
-            }
-            Some(n) => {
-                let (x, xd, xdd) = (q.rows()?, qd.rows()?, qdd.rows()?);
-                let out = zeros(py, &[n, NJ])?;
-                // SAFETY: `out` is new and no other reference to its data exists.
-                let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
-                py.detach(|| {
-                    first_bad_row(&[("q", x), ("qd", xd), ("qdd", xdd)])?;
-                    m16ib_core::batch::rnea_batch(robot, x, xd, xdd, o, 0).map_err(|_| BadRow::overflow(0, "rnea"))?;
-                    match first_non_finite_row(o) {
-                        Some(k) => Err(BadRow::overflow(k, "rnea")),
-                        None => Ok(()),
-                    }
-                })
-                .map_err(|e| bad_row_error(e, &[("q", x), ("qd", xd), ("qdd", xdd)]))?;
-                Ok(out.into_any())
-            }
-        }
+        self.map_dynamics(
+            py,
+            [("q", q), ("qd", qd), ("qdd", qdd)],
+            "rnea",
+            &[NJ],
+            |r, [q, qd, qdd]| r.rnea(q, qd, qdd).into(),
+            Some(|r, [x, xd, xdd], o| m16ib_core::batch::rnea_batch(r, x, xd, xdd, o, 1)),
+        )
     }
 
     /// Torques and every member's state from the Newton–Euler recursions.
@@ -818,13 +762,13 @@ impl PyRobot {
     ///     `mass_matrix_batch` with the GIL released (split across cores for
     ///     N ≥ PARALLEL_THRESHOLD); `M[k]` equals `mass_matrix(q[k])` bit for bit.
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.map_states(
+        self.map_dynamics(
             py,
             [("q", q)],
             "mass_matrix",
             &[NJ, NJ],
             |r, [q]| rows6(&r.mass_matrix(q)),
-            |r, [x], o| m16ib_core::batch::mass_matrix_batch(r, x, o, 0).map_err(Failure::Core),
+            Some(|r, [x], o| m16ib_core::batch::mass_matrix_batch(r, x, o, 1)),
         )
     }
 
@@ -846,19 +790,13 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.map_states(
+        self.map_dynamics(
             py,
             [("q", q), ("qd", qd)],
             "nonlinear_effects",
             &[NJ],
             |r, [q, qd]| r.nonlinear_effects(q, qd).into(),
-            |r, [x, xd], o| {
-                for_each_row(NJ, o, |k, row| {
-                    let h = r.nonlinear_effects(&row6(x, k, "q")?, &row6(xd, k, "qd")?);
-                    put(row, h.as_slice(), k, "nonlinear_effects")
-                })
-                .map_err(Failure::Row)
-            },
+            None,
         )
     }
 
@@ -873,19 +811,7 @@ impl PyRobot {
     ///     PARALLEL_THRESHOLD): row k equals `gravity_torques(q[k])`, and
     ///     `rnea(q, 0, 0)`, bit for bit.
     fn gravity_torques<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.map_states(
-            py,
-            [("q", q)],
-            "gravity_torques",
-            &[NJ],
-            |r, [q]| r.gravity_torques(q).into(),
-            |r, [x], o| {
-                for_each_row(NJ, o, |k, row| {
-                    put(row, r.gravity_torques(&row6(x, k, "q")?).as_slice(), k, "gravity_torques")
-                })
-                .map_err(Failure::Row)
-            },
-        )
+        self.map_dynamics(py, [("q", q)], "gravity_torques", &[NJ], |r, [q]| r.gravity_torques(q).into(), None)
     }
 
     /// Forward dynamics θ̈ = M(θ)⁻¹ (τ − h(θ, θ̇)) by the articulated-body
@@ -912,13 +838,13 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.map_states(
+        self.map_dynamics(
             py,
             [("q", q), ("qd", qd), ("tau", tau)],
             "forward_dynamics",
             &[NJ],
             |r, [q, qd, tau]| r.forward_dynamics(q, qd, tau).into(),
-            |r, [x, xd, t], o| m16ib_core::batch::forward_dynamics_batch(r, x, xd, t, o, 0).map_err(Failure::Core),
+            Some(|r, [x, xd, t], o| m16ib_core::batch::forward_dynamics_batch(r, x, xd, t, o, 1)),
         )
     }
 }
