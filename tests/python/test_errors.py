@@ -51,6 +51,20 @@ def test_rnea_non_finite_row_in_a_batch(robot, arg):
         assert_names(e, arg)
 
 
+def test_rnea_batch_names_the_lowest_bad_row_across_chunks(robot):
+    """Chunks of a large batch are checked in parallel: the error is still the
+    lowest bad row of all inputs, and the first input at fault on that row."""
+    n = m16ib.PARALLEL_THRESHOLD * 2
+    args = {name: np.zeros((n, 6)) for name in ("q", "qd", "qdd")}
+    args["q"][n - 5, 0] = np.nan  # a later chunk
+    args["qdd"][1500, 3] = np.inf  # the second chunk
+    with pytest.raises(ValueError, match="^qdd: .*row 1500 "):
+        robot.rnea(**args)
+    args["qd"][1500, 0] = np.nan  # the same row: qd comes before qdd
+    with pytest.raises(ValueError, match="^qd: .*row 1500 "):
+        robot.rnea(**args)
+
+
 @pytest.mark.parametrize("arg", ["qd", "qdd"])
 def test_rnea_mismatched_shapes(robot, arg):
     for q, other in [(np.zeros((4, 6)), np.zeros((5, 6))), (Z, np.zeros((1, 6))), (np.zeros((3, 6)), Z)]:
