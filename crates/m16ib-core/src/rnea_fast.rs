@@ -122,12 +122,13 @@ impl<const N: usize, const F: bool> Real for Lanes<N, F> {
     fn sin_cos6(q: &[Self; NJ]) -> ([Self; NJ], [Self; NJ]) {
         if N == 1 {
             // One state: the six joints side by side, as for `f64`.
-            let (s, c) = trig::sin_cos6(&q.map(|x| x.0[0]));
+            let q1 = q.map(|x| x.0[0]);
+            let (s, c) = if F { trig::sin_cos6_fused(&q1) } else { trig::sin_cos6(&q1) };
             return (s.map(|x| Lanes([x; N])), c.map(|x| Lanes([x; N])));
         }
         let (mut s, mut c) = ([Lanes([0.0; N]); NJ], [Lanes([0.0; N]); NJ]);
         for j in 0..NJ {
-            (s[j].0, c[j].0) = trig::kernel_n(&q[j].0);
+            (s[j].0, c[j].0) = trig::kernel_n_with::<N, F>(&q[j].0);
         }
         // Per state, the same rule as `trig::sin_cos6`; the test runs on all
         // lanes at once, without a branch per lane.
@@ -337,7 +338,7 @@ pub fn rnea(c: &ChainBodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<
     #[cfg(target_arch = "x86_64")]
     if fused() {
         // SAFETY: the processor has AVX2 and FMA, checked by `fused`.
-        return Vector6::from(unsafe { rnea_fma(c, &arr(q), &arr(qd), &arr(qdd)) });
+        return unsafe { rnea_fma(c, q, qd, qdd) };
     }
     Vector6::from(rnea_generic(c, &arr(q), &arr(qd), &arr(qdd)))
 }
@@ -361,9 +362,11 @@ pub fn fused() -> bool {
 /// The processor must have AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn rnea_fma(c: &ChainBodies, q: &[f64; NJ], qd: &[f64; NJ], qdd: &[f64; NJ]) -> [f64; NJ] {
-    let one = |x: &[f64; NJ]| x.map(|v| Lanes::<1, true>([v]));
-    rnea_generic(c, &one(q), &one(qd), &one(qdd)).map(|t| t.0[0])
+unsafe fn rnea_fma(c: &ChainBodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
+    // The arguments read and the result written in place: no copies around the call.
+    let one = |x: &Vector6<f64>| -> [Lanes<1, true>; NJ] { std::array::from_fn(|i| Lanes([x[i]])) };
+    let tau = rnea_generic(c, &one(q), &one(qd), &one(qdd));
+    Vector6::from_fn(|i, _| tau[i].0[0])
 }
 
 /// τ for one state (`T = f64`) or several side by side (`T = Lanes<N>`).

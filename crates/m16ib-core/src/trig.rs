@@ -55,12 +55,35 @@ pub fn kernel(x: f64) -> (f64, f64) {
 /// per angle as one [`kernel`].
 #[inline(always)]
 pub fn kernel_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    kernel_n_with::<N, false>(x)
+}
+
+/// [`sin_cos6`] with every a·b + c of [`kernel_n_with`] fused: for code
+/// compiled with the `fma` target feature only (elsewhere `f64::mul_add` is a
+/// library call). Its own bits, within a few ulp of `f64::sin_cos` as well (tested).
+#[inline(always)]
+pub fn sin_cos6_fused(x: &[f64; 6]) -> ([f64; 6], [f64; 6]) {
+    let (mut s, mut c) = kernel_n_with::<6, true>(x);
+    if !x.iter().all(|x| x.abs() < KERNEL_LIMIT) {
+        for i in 0..6 {
+            (s[i], c[i]) = x[i].sin_cos();
+        }
+    }
+    (s, c)
+}
+
+/// [`kernel_n`], with `FUSED` each a·b + c one fused multiply–add (rounded
+/// once; a shorter chain of dependent operations): only for code compiled with
+/// the `fma` target feature.
+#[inline(always)]
+pub fn kernel_n_with<const N: usize, const FUSED: bool>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
     let each = |f: &dyn Fn(usize) -> f64| -> [f64; N] { std::array::from_fn(f) };
+    let fma = |a: f64, b: f64, c: f64| if FUSED { a.mul_add(b, c) } else { a * b + c };
     // k = round(2x/π) by the 1.5·2⁵² trick (no libm `round` on baseline x86-64);
     // the low bits of the shifted value are k mod 4.
-    let shifted = each(&|i| x[i] * FRAC_2_PI + MAGIC);
+    let shifted = each(&|i| fma(x[i], FRAC_2_PI, MAGIC));
     let k = each(&|i| shifted[i] - MAGIC);
-    let r = each(&|i| (x[i] - k[i] * P1) - k[i] * P23);
+    let r = each(&|i| if FUSED { fma(-k[i], P23, fma(-k[i], P1, x[i])) } else { (x[i] - k[i] * P1) - k[i] * P23 });
     let r2 = each(&|i| r[i] * r[i]);
     // Taylor coefficients (−1)ⁿ/(2n+1)! and (−1)ⁿ/(2n)!, summed by Estrin's
     // scheme in r², r⁴, r⁸ (a shorter chain of dependent operations than Horner's).
@@ -89,15 +112,17 @@ pub fn kernel_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
     ];
     let s = each(&|i| {
         let (r2, r4, r8) = (r2[i], r4[i], r8[i]);
-        let p = (S[0] + S[1] * r2) + r4 * (S[2] + S[3] * r2) + r8 * ((S[4] + S[5] * r2) + r4 * (S[6] + S[7] * r2));
-        r[i] + r[i] * r2 * p
+        let lo = fma(r4, fma(S[3], r2, S[2]), fma(S[1], r2, S[0]));
+        let hi = fma(r4, fma(S[7], r2, S[6]), fma(S[5], r2, S[4]));
+        let p = fma(r8, hi, lo);
+        fma(r[i] * r2, p, r[i])
     });
     let c = each(&|i| {
         let (r2, r4, r8) = (r2[i], r4[i], r8[i]);
-        let q = (C[0] + C[1] * r2)
-            + r4 * (C[2] + C[3] * r2)
-            + r8 * ((C[4] + C[5] * r2) + r4 * (C[6] + C[7] * r2) + r8 * C[8]);
-        1.0 + r2 * q
+        let lo = fma(r4, fma(C[3], r2, C[2]), fma(C[1], r2, C[0]));
+        let hi = fma(r8, C[8], fma(r4, fma(C[7], r2, C[6]), fma(C[5], r2, C[4])));
+        let q = fma(r8, hi, lo);
+        fma(r2, q, 1.0)
     });
     // Quadrant n mod 4 with bit masks: swap for odd n, flip the sign of sin
     // for n ∈ {2, 3} and of cos for n ∈ {1, 2}.
@@ -203,6 +228,36 @@ mod tests {
             assert_eq!((s6[i], c6[i]), sin_cos(y[i]));
         }
     }
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn the_fused_kernel_agrees_with_libm_to_a_few_ulp() {
+        if !std::arch::is_x86_feature_detected!("fma") {
+            eprintln!("skipped: this processor has no FMA");
+            return;
+        }
+        #[target_feature(enable = "fma")]
+        unsafe fn fused(x: &[f64; 6]) -> ([f64; 6], [f64; 6]) {
+            super::sin_cos6_fused(x)
+        }
+        let (mut worst, mut differ) = (0.0_f64, 0);
+        let mut x = -50.0;
+        while x < 50.0 {
+            let xs: [f64; 6] = std::array::from_fn(|i| x + i as f64 * 0.000_061);
+            // SAFETY: the processor has FMA, checked above.
+            let (s, c) = unsafe { fused(&xs) };
+            let plain = super::sin_cos6(&xs);
+            for i in 0..6 {
+                let (s0, c0) = xs[i].sin_cos();
+                worst = worst.max((s[i] - s0).abs()).max((c[i] - c0).abs());
+                differ += usize::from(s[i] != plain.0[i] || c[i] != plain.1[i]);
+            }
+            x += 0.000_37;
+        }
+        assert!(worst < 4e-16, "worst error {worst:e}");
+        // The multiply–adds are fused indeed: some results round otherwise than the plain kernel's.
+        assert!(differ > 0, "the fused kernel gave the plain kernel's bits everywhere");
+    }
+
     #[test]
     fn atan2_agrees_with_libm_to_2_ulp() {
         use super::atan2;
