@@ -31,7 +31,7 @@ use crate::consts::NJ;
 use crate::drives::Drives;
 use crate::error::{Error, Result};
 use crate::limits::Limits;
-use crate::rnea_fast::{rnea_generic, Lanes};
+use crate::batch;
 use crate::robot::Robot;
 use crate::spline::JointSpline;
 use crate::topp::{topp_ra, Profile, Row, Stage};
@@ -158,7 +158,12 @@ pub fn slow_down(robot: &Robot, traj: &Trajectory, limits: &Limits) -> f64 {
             }
         }
     }
-    lambda2.sqrt()
+    if lambda2 > 1.0 {
+        // θ̈/λ² with λ = √(λ²) rounded can land an ulp above the limit it was sized to meet:
+        // a few ulp more of slow-down keep every sample at or below it.
+        return lambda2.sqrt() * (1.0 + 4.0 * f64::EPSILON);
+    }
+    1.0
 }
 
 /// The joint path, its derivatives in s, at s ∈ [0, 1].
@@ -175,14 +180,14 @@ fn shrunk(limits: &Limits) -> Limits {
     Limits { qd_max: k(&limits.qd_max), qdd_max: k(&limits.qdd_max), tau_max: k(&limits.tau_max), ..*limits }
 }
 
-/// The constraints at one grid point s of `path` (see the module doc), `limits` shrunk.
-/// Written into `st` (a default [`Stage`]) in place: a stage is a kilobyte, and 1000 of them are built per grid.
-#[inline(always)]
-fn stage(st: &mut Stage, robot: &Robot, path: &PathFn, s: f64, limits: &Limits, drives: Option<&Drives>) -> Result<()> {
+/// The constraints at grid point s (see the module doc), `limits` shrunk: from
+/// the path's derivatives q′ = `d1`, q″ = `d2` there and the torque
+/// coefficients τ = a s̈ + b ṡ² + c ([`coefficients`]). Written into `st` (a
+/// default [`Stage`]) in place: a stage is a kilobyte, and 1000 of them are built per grid.
+fn stage(st: &mut Stage, at: &Point, s: f64, limits: &Limits, drives: Option<&Drives>) -> Result<()> {
     let k = 1.0 - SAFETY; // the drives' limits; `limits` come shrunk ([`shrunk`])
-    let (q, d1, d2) = path(s);
-    let (c, a, b) = coefficients(robot, &q, &d1, &d2);
-    check_static(&c, s, limits, drives)?;
+    let (d1, d2, [c, a, b]) = (&at.d1, &at.d2, &at.tau);
+    check_static(c, s, limits, drives)?;
     for j in 0..NJ {
         let joint = j + 1;
         if let Some(v) = limits.qd_max[j] {
@@ -226,31 +231,38 @@ fn stage(st: &mut Stage, robot: &Robot, path: &PathFn, s: f64, limits: &Limits, 
     Ok(())
 }
 
-/// c = RNEA(q, 0, 0), a = RNEA(q, 0, q′) − c, b = RNEA(q, q′, q″) − c: the three
-/// recursions side by side in one SIMD pass ([`rnea_generic`] on [`Lanes`]),
-/// with the rotors' share (armature) added as [`Robot::rnea`] adds it.
-#[inline(always)]
-fn coefficients(
-    robot: &Robot,
-    q: &Vector6<f64>,
-    d1: &Vector6<f64>,
-    d2: &Vector6<f64>,
-) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
-    let lanes = |f: &dyn Fn(usize) -> [f64; 3]| -> [Lanes<4>; NJ] {
-        std::array::from_fn(|j| {
-            let [x, y, z] = f(j);
-            Lanes([x, y, z, 0.0])
-        })
-    };
-    let qs = lanes(&|j| [q[j]; 3]);
-    let qds = lanes(&|j| [0.0, 0.0, d1[j]]);
-    let qdds = lanes(&|j| [0.0, d1[j], d2[j]]);
-    let tau = rnea_generic(robot.bodies(), &qs, &qds, &qdds);
-    let arm = robot.armature();
-    let c = Vector6::from_fn(|j, _| tau[j].0[0]);
-    let a = Vector6::from_fn(|j, _| tau[j].0[1] - c[j] + arm[j] * d1[j]);
-    let b = Vector6::from_fn(|j, _| tau[j].0[2] - c[j] + arm[j] * d2[j]);
-    (c, a, b)
+/// What a stage needs of the path at its grid point: q′, q″ and [c, a, b].
+struct Point {
+    d1: Vector6<f64>,
+    d2: Vector6<f64>,
+    tau: [Vector6<f64>; 3],
+}
+
+/// c = RNEA(q, 0, 0), a = RNEA(q, 0, q′) − c, b = RNEA(q, q′, q″) − c at every
+/// grid point s of `path` (q, q′, q″ = `path(s)`): the three recursions of each
+/// point are three rows of one [`batch::rnea_batch`] (several states per SIMD
+/// instruction), the rotors' share (armature) included as [`Robot::rnea`] adds it.
+fn coefficients(robot: &Robot, path: &PathFn, s: &[f64]) -> Result<Vec<Point>> {
+    let rows = 3 * s.len() * NJ;
+    let (mut q, mut qd, mut qdd, mut tau) = (vec![0.0; rows], vec![0.0; rows], vec![0.0; rows], vec![0.0; rows]);
+    let mut points = Vec::with_capacity(s.len());
+    for (i, &si) in s.iter().enumerate() {
+        let (x, d1, d2) = path(si);
+        let row = |k: usize| 3 * NJ * i + NJ * k..3 * NJ * i + NJ * (k + 1);
+        for k in 0..3 {
+            q[row(k)].copy_from_slice(x.as_slice());
+        }
+        qd[row(2)].copy_from_slice(d1.as_slice());
+        qdd[row(1)].copy_from_slice(d1.as_slice());
+        qdd[row(2)].copy_from_slice(d2.as_slice());
+        points.push(Point { d1, d2, tau: [Vector6::zeros(); 3] });
+    }
+    batch::rnea_batch(robot, &q, &qd, &qdd, &mut tau, 1)?;
+    for (p, t) in points.iter_mut().zip(tau.chunks_exact(3 * NJ)) {
+        let c = Vector6::from_column_slice(&t[..NJ]);
+        p.tau = [c, Vector6::from_column_slice(&t[NJ..2 * NJ]) - c, Vector6::from_column_slice(&t[2 * NJ..]) - c];
+    }
+    Ok(points)
 }
 
 /// The static check: at rest the torques are g(q); a limit below them makes the path infeasible.
@@ -284,45 +296,14 @@ fn check_static(g: &Vector6<f64>, s: f64, limits: &Limits, drives: Option<&Drive
     Ok(())
 }
 
-/// The stage of every grid point. On x86-64 with AVX2 the loop is compiled a
-/// second time for it (four lanes in one register; no FMA, so the same
-/// arithmetic and the same bits), chosen at run time as `aba` and `crba` do.
+/// The stage of every grid point.
 fn stages(robot: &Robot, path: &PathFn, s: &[f64], limits: &Limits, drives: Option<&Drives>) -> Result<Vec<Stage>> {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor supports AVX2, checked just above.
-            return unsafe { stages_avx2(robot, path, s, limits, drives) };
-        }
-    }
-    stages_plain(robot, path, s, limits, drives)
-}
-
-#[inline(always)]
-fn stages_plain(
-    robot: &Robot,
-    path: &PathFn,
-    s: &[f64],
-    limits: &Limits,
-    drives: Option<&Drives>,
-) -> Result<Vec<Stage>> {
+    let points = coefficients(robot, path, s)?;
     let mut stages = vec![Stage::default(); s.len()];
-    for (st, &si) in stages.iter_mut().zip(s) {
-        stage(st, robot, path, si, limits, drives)?;
+    for ((st, p), &si) in stages.iter_mut().zip(&points).zip(s) {
+        stage(st, p, si, limits, drives)?;
     }
     Ok(stages)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn stages_avx2(
-    robot: &Robot,
-    path: &PathFn,
-    s: &[f64],
-    limits: &Limits,
-    drives: Option<&Drives>,
-) -> Result<Vec<Stage>> {
-    stages_plain(robot, path, s, limits, drives)
 }
 
 /// TOPP-RA on a uniform grid of `intervals` over `path`.
