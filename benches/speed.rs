@@ -160,6 +160,67 @@ fn best_and_median_ns(out: &Path, name: &str) -> Option<(f64, f64)> {
     Some((best, estimates["median"]["point_estimate"].as_f64()?))
 }
 
+/// The core's measured peak of double-precision arithmetic (GFLOP/s): sixteen
+/// independent chains of fused multiply–adds on the widest registers it has
+/// (8 lanes of AVX-512, else 4 of AVX2), more chains than the FMA units'
+/// latency × throughput needs, no loads or stores; the best of five runs of
+/// 10⁷ rounds (a fused multiply–add counted as 2 flops, as [`Flop`] counts).
+/// `None` without FMA.
+fn peak_gflops() -> Option<(f64, usize)> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        const CHAINS: usize = 16;
+        const ROUNDS: usize = 10_000_000;
+        #[target_feature(enable = "avx512f")]
+        unsafe fn zmm() -> f64 {
+            let (m, c) = (_mm512_set1_pd(black_box(0.999_999_9)), _mm512_set1_pd(black_box(1e-7)));
+            let mut acc = [_mm512_set1_pd(1.0); CHAINS];
+            for _ in 0..ROUNDS {
+                for a in acc.iter_mut() {
+                    *a = _mm512_fmadd_pd(*a, m, c);
+                }
+            }
+            acc.iter().map(|a| _mm512_reduce_add_pd(*a)).sum()
+        }
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn ymm() -> f64 {
+            let (m, c) = (_mm256_set1_pd(black_box(0.999_999_9)), _mm256_set1_pd(black_box(1e-7)));
+            let mut acc = [_mm256_set1_pd(1.0); CHAINS];
+            for _ in 0..ROUNDS {
+                for a in acc.iter_mut() {
+                    *a = _mm256_fmadd_pd(*a, m, c);
+                }
+            }
+            let mut out = [0.0; 4];
+            for a in &acc {
+                let mut v = [0.0; 4];
+                // SAFETY: `v` holds four doubles.
+                unsafe { _mm256_storeu_pd(v.as_mut_ptr(), *a) };
+                out.iter_mut().zip(v).for_each(|(o, x)| *o += x);
+            }
+            out.iter().sum()
+        }
+        let lanes = if is_x86_feature_detected!("avx512f") {
+            8
+        } else if is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma") {
+            4
+        } else {
+            return None;
+        };
+        let mut best = f64::INFINITY;
+        for _ in 0..5 {
+            let t0 = std::time::Instant::now();
+            // SAFETY: the processor has the features, checked above.
+            black_box(unsafe { if lanes == 8 { zmm() } else { ymm() } });
+            best = best.min(t0.elapsed().as_secs_f64());
+        }
+        Some(((CHAINS * ROUNDS * lanes * 2) as f64 / best / 1e9, lanes))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    None
+}
+
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let build = if cfg!(target_feature = "avx512f") {
@@ -211,14 +272,31 @@ fn main() {
         6 * KERNEL_FLOPS,
         flops / rnea
     );
+    let peak = peak_gflops();
+    match peak {
+        Some((p, lanes)) => println!(
+            "  this core's peak, measured (16 chains of {lanes}-lane fused multiply-adds): {p:.1} GFLOP/s; one call runs at {:.0} % of it",
+            100.0 * flops / rnea / p
+        ),
+        None => println!("  no peak figure: this processor has no FMA"),
+    }
     if let Some(single) = per("single_calls_10k", BATCH) {
         println!("  single calls over 10k states: {single:.2} ns per state");
+        if let Some((p, _)) = peak {
+            println!(
+                "  6x the single calls' states per second would be {:.1} ns per state, {:.1} GFLOP/s: {:.0} % of the measured peak",
+                single / 6.0,
+                6.0 * flops / single,
+                100.0 * 6.0 * flops / single / p
+            );
+        }
         for threads in [1, 2] {
             if let Some(t) = per(&format!("rnea_batch_10k_{threads}_thread"), BATCH) {
                 println!(
-                    "  rnea_batch, {threads} thread(s): {t:.2} ns per state, {:.2}x the states per second of single calls, {:.1} GFLOP/s",
+                    "  rnea_batch, {threads} thread(s): {t:.2} ns per state, {:.2}x the states per second of single calls, {:.1} GFLOP/s{}",
                     single / t,
-                    flops / t
+                    flops / t,
+                    peak.map_or(String::new(), |(p, _)| format!(" ({:.0} % of one core's peak)", 100.0 * flops / t / p))
                 );
             }
         }
