@@ -67,14 +67,15 @@ fn benches(c: &mut Criterion, robot: &Robot, states: &[[Vector6<f64>; 4]]) {
     g.finish();
 }
 
-thread_local!(static FLOPS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) });
+thread_local!(static FLOPS: std::cell::Cell<(u64, u64)> = const { std::cell::Cell::new((0, 0)) });
 
 /// An `f64` that counts the floating-point operations done on it (sign flips are free).
 #[derive(Clone, Copy)]
 struct Flop(f64);
 
-fn count(n: u64) {
-    FLOPS.with(|c| c.set(c.get() + n));
+/// Counts `flops` floating-point operations done by `ops` instructions.
+fn count(flops: u64, ops: u64) {
+    FLOPS.with(|c| c.set((c.get().0 + flops, c.get().1 + ops)));
 }
 
 macro_rules! flop_op {
@@ -82,7 +83,7 @@ macro_rules! flop_op {
         impl std::ops::$tr for Flop {
             type Output = Flop;
             fn $f(self, o: Flop) -> Flop {
-                count(1);
+                count(1, 1);
                 Flop(self.0 $op o.0)
             }
         }
@@ -107,26 +108,31 @@ impl std::ops::Neg for Flop {
 /// Floating-point operations of `trig::kernel` on one angle (counted by hand:
 /// reduction 8, r⁴ and r⁸ 4, the sine's series 17, the cosine's 18).
 const KERNEL_FLOPS: u64 = 47;
+/// Its arithmetic instructions with fused multiply–adds (`trig::sin_cos6_fused`,
+/// counted by hand: reduction 5, r², r⁴ and r⁸ 4, the sine's series 9, the
+/// cosine's 8); the quadrant's bit operations come on top.
+const KERNEL_OPS: u64 = 26;
 
 impl m16ib_core::rnea_fast::Real for Flop {
     fn splat(x: f64) -> Flop {
         Flop(x)
     }
     fn sin_cos6(q: &[Flop; 6]) -> ([Flop; 6], [Flop; 6]) {
-        count(6 * KERNEL_FLOPS);
+        count(6 * KERNEL_FLOPS, 6 * KERNEL_OPS);
         let (s, c) = m16ib_core::trig::sin_cos6(&q.map(|x| x.0));
         (s.map(Flop), c.map(Flop))
     }
     fn mul_add(a: Flop, b: Flop, c: Flop) -> Flop {
-        count(2);
+        count(2, 1);
         Flop(a.0 * b.0 + c.0)
     }
 }
 
-/// Floating-point operations of one `Robot::rnea` call on the M-16iB (sin/cos included).
-fn flops_per_state(robot: &Robot) -> u64 {
+/// Floating-point operations of one `Robot::rnea` call on the M-16iB (sin/cos
+/// included), and the arithmetic instructions that do them with fused multiply–adds.
+fn flops_per_state(robot: &Robot) -> (u64, u64) {
     let x = [Flop(0.3); 6];
-    FLOPS.with(|c| c.set(0));
+    FLOPS.with(|c| c.set((0, 0)));
     m16ib_core::rnea_fast::rnea_generic(robot.bodies(), &x, &x, &x);
     FLOPS.with(|c| c.get())
 }
@@ -160,7 +166,7 @@ fn best_and_median_ns(out: &Path, name: &str) -> Option<(f64, f64)> {
     Some((best, estimates["median"]["point_estimate"].as_f64()?))
 }
 
-/// The core's measured peak of double-precision arithmetic (GFLOP/s): sixteen
+/// The core's measured peak of double-precision arithmetic (GFLOP/s): twelve
 /// independent chains of fused multiply–adds on the widest registers it has
 /// (8 lanes of AVX-512, else 4 of AVX2), more chains than the FMA units'
 /// latency × throughput needs, no loads or stores; the best of five runs of
@@ -170,36 +176,33 @@ fn peak_gflops() -> Option<(f64, usize)> {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::x86_64::*;
-        const CHAINS: usize = 16;
+        const CHAINS: usize = 12;
         const ROUNDS: usize = 10_000_000;
+        // Twelve accumulators named one by one, so that they live in registers.
+        macro_rules! chains {
+            ($fma:ident, $set:ident, $add:expr) => {{
+                let (m, c) = ($set(black_box(0.999_999_9)), $set(black_box(1e-7)));
+                let (mut a0, mut a1, mut a2, mut a3, mut a4, mut a5) = ($set(1.0), $set(1.1), $set(1.2), $set(1.3), $set(1.4), $set(1.5));
+                let (mut a6, mut a7, mut a8, mut a9, mut a10, mut a11) = ($set(1.6), $set(1.7), $set(1.8), $set(1.9), $set(2.0), $set(2.1));
+                for _ in 0..ROUNDS {
+                    (a0, a1, a2, a3, a4, a5) = ($fma(a0, m, c), $fma(a1, m, c), $fma(a2, m, c), $fma(a3, m, c), $fma(a4, m, c), $fma(a5, m, c));
+                    (a6, a7, a8, a9, a10, a11) = ($fma(a6, m, c), $fma(a7, m, c), $fma(a8, m, c), $fma(a9, m, c), $fma(a10, m, c), $fma(a11, m, c));
+                }
+                [a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11].into_iter().map($add).sum::<f64>()
+            }};
+        }
         #[target_feature(enable = "avx512f")]
         unsafe fn zmm() -> f64 {
-            let (m, c) = (_mm512_set1_pd(black_box(0.999_999_9)), _mm512_set1_pd(black_box(1e-7)));
-            let mut acc = [_mm512_set1_pd(1.0); CHAINS];
-            for _ in 0..ROUNDS {
-                for a in acc.iter_mut() {
-                    *a = _mm512_fmadd_pd(*a, m, c);
-                }
-            }
-            acc.iter().map(|a| _mm512_reduce_add_pd(*a)).sum()
+            chains!(_mm512_fmadd_pd, _mm512_set1_pd, |a| _mm512_reduce_add_pd(a))
         }
         #[target_feature(enable = "avx2,fma")]
         unsafe fn ymm() -> f64 {
-            let (m, c) = (_mm256_set1_pd(black_box(0.999_999_9)), _mm256_set1_pd(black_box(1e-7)));
-            let mut acc = [_mm256_set1_pd(1.0); CHAINS];
-            for _ in 0..ROUNDS {
-                for a in acc.iter_mut() {
-                    *a = _mm256_fmadd_pd(*a, m, c);
-                }
-            }
-            let mut out = [0.0; 4];
-            for a in &acc {
+            chains!(_mm256_fmadd_pd, _mm256_set1_pd, |a| {
                 let mut v = [0.0; 4];
                 // SAFETY: `v` holds four doubles.
-                unsafe { _mm256_storeu_pd(v.as_mut_ptr(), *a) };
-                out.iter_mut().zip(v).for_each(|(o, x)| *o += x);
-            }
-            out.iter().sum()
+                unsafe { _mm256_storeu_pd(v.as_mut_ptr(), a) };
+                v.iter().sum::<f64>()
+            })
         }
         let lanes = if is_x86_feature_detected!("avx512f") {
             8
@@ -266,28 +269,33 @@ fn main() {
         }
         (Err(e), _) | (_, Err(e)) => println!("  Robot::rnea {rnea:.1} ns per call; no Pinocchio figure: {e}"),
     }
-    let flops = flops_per_state(&robot) as f64;
+    let (flops, ops) = flops_per_state(&robot);
+    let (flops, ops) = (flops as f64, ops as f64);
     println!(
-        "  {flops} flops per state (sin/cos {} of them): {:.1} GFLOP/s in one call",
+        "  {flops} flops per state (sin/cos {} of them) in {ops} arithmetic instructions with fused multiply-adds: {:.1} GFLOP/s in one call",
         6 * KERNEL_FLOPS,
         flops / rnea
     );
     let peak = peak_gflops();
     match peak {
         Some((p, lanes)) => println!(
-            "  this core's peak, measured (16 chains of {lanes}-lane fused multiply-adds): {p:.1} GFLOP/s; one call runs at {:.0} % of it",
+            "  this core's peak, measured (12 chains of {lanes}-lane fused multiply-adds): {p:.1} GFLOP/s; one call runs at {:.0} % of it",
             100.0 * flops / rnea / p
         ),
         None => println!("  no peak figure: this processor has no FMA"),
     }
     if let Some(single) = per("single_calls_10k", BATCH) {
         println!("  single calls over 10k states: {single:.2} ns per state");
-        if let Some((p, _)) = peak {
+        if let Some((p, lanes)) = peak {
+            // The peak is two fused multiply-adds per cycle on `lanes` lanes: its clock is p / (4·lanes).
+            let floor = ops / (2.0 * lanes as f64) / (p / (4.0 * lanes as f64));
             println!(
-                "  6x the single calls' states per second would be {:.1} ns per state, {:.1} GFLOP/s: {:.0} % of the measured peak",
+                "  6x the single calls' states per second would be {:.1} ns per state, {:.1} GFLOP/s: {:.0} % of the measured peak; \
+                 the arithmetic instructions alone, two per cycle on {lanes} lanes at the peak's clock ({:.2} GHz), take {floor:.1} ns per state",
                 single / 6.0,
                 6.0 * flops / single,
-                100.0 * 6.0 * flops / single / p
+                100.0 * 6.0 * flops / single / p,
+                p / (4.0 * lanes as f64)
             );
         }
         for threads in [1, 2] {
