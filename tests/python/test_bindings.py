@@ -197,6 +197,14 @@ def test_inputs_of_any_real_dtype_and_layout(robot, rng):
     np.testing.assert_array_equal(robot.rnea(unaligned[0], qd[0], qdd[0]), ref[0])
     big_endian = q.astype(">f8")
     np.testing.assert_array_equal(robot.rnea(big_endian, qd, qdd), ref)
+    # One state, each layout the (6,) fast path reads in place or hands on.
+    np.testing.assert_array_equal(robot.rnea(wide[0, ::2], qd[0], qdd[0]), ref[0])  # stride 16
+    reversed_view = np.ascontiguousarray(q[0][::-1])[::-1]  # stride -8, the values of q[0]
+    assert reversed_view.strides == (-8,)
+    np.testing.assert_array_equal(robot.rnea(reversed_view, qd[0], qdd[0]), ref[0])
+    np.testing.assert_array_equal(robot.rnea(big_endian[0], qd[0], qdd[0]), ref[0])
+    np.testing.assert_array_equal(robot.rnea(q[0], qd[0].astype(np.float32).astype(">f8"), qdd[0]),
+                                  robot.rnea(q[0], qd[0].astype(np.float32).astype(np.float64), qdd[0]))
     f32 = q[0].astype(np.float32)
     np.testing.assert_array_equal(robot.fk(f32), robot.fk(f32.astype(np.float64)))
 

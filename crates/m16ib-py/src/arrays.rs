@@ -7,12 +7,14 @@
 
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
 use numpy::ndarray::{ArrayViewD, IxDyn};
+use numpy::npyffi::{array::PyArray_Check, flags::NPY_ARRAY_ALIGNED, objects::PyArrayObject};
+use numpy::PyArrayDescr;
 use numpy::{
-    PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray,
-    PyUntypedArrayMethods,
+    PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
 
 /// A `ValueError` whose message starts with the argument's name.
 pub fn value_error(name: &str, msg: impl std::fmt::Display) -> PyErr {
@@ -207,18 +209,37 @@ pub fn new_array<'py>(py: Python<'py>, shape: &[usize], data: Vec<f64>) -> PyRes
 /// The fast path for one state: the six values of a float64 ndarray of shape
 /// (6,), read in place; `None` for anything else (which takes the general path).
 ///
-/// It skips rust-numpy's borrow tracking, which costs more than the dynamics
-/// of one state. SAFETY: the GIL is held and the values are copied out at
-/// once, before any Python code can run; this extension never creates a
-/// mutable borrow of an input array.
+/// It reads the array's fields directly: rust-numpy's typed cast compares
+/// dtypes through numpy's C API and its borrow tracking takes a lock, each
+/// costing more than the dynamics of one state. The dtype test is a pointer
+/// comparison with numpy's float64 descriptor (a singleton for native byte
+/// order); an array of another descriptor object takes the general path.
+/// SAFETY: the GIL is held and the values are copied out at once, before any
+/// Python code can run; this extension never creates a mutable borrow of an
+/// input array.
 #[inline]
 pub fn fast6(obj: &Bound<'_, PyAny>) -> Option<Vector6<f64>> {
-    let a = obj.cast::<PyArray1<f64>>().ok()?;
-    if a.len() != 6 || !a.is_aligned() {
-        return None;
+    static FLOAT64: PyOnceLock<Py<PyArrayDescr>> = PyOnceLock::new();
+    let py = obj.py();
+    let float64 = FLOAT64.get_or_init(py, || numpy::dtype::<f64>(py).unbind()).as_ptr();
+    // SAFETY: `obj` is a live object; its fields are read only once PyArray_Check says it
+    // is an ndarray, and the data only within its one dimension of 6, aligned, as strided.
+    unsafe {
+        let ptr = obj.as_ptr();
+        if PyArray_Check(py, ptr) == 0 {
+            return None;
+        }
+        let a = &(*(ptr as *const PyArrayObject)).fields;
+        if a.nd != 1
+            || *a.dimensions != 6
+            || a.descr as *mut pyo3::ffi::PyObject != float64
+            || a.flags & NPY_ARRAY_ALIGNED == 0
+        {
+            return None;
+        }
+        let (data, stride) = (a.data as *const u8, *a.strides);
+        Some(Vector6::from_fn(|i, _| (data.offset(i as isize * stride) as *const f64).read()))
     }
-    let v = unsafe { a.as_array() };
-    Some(Vector6::from_iterator(v.iter().copied()))
 }
 
 /// Row-major values of a 4×4 matrix.

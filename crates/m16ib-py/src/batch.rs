@@ -171,4 +171,3 @@ pub fn put(out: &mut [f64], values: &[f64], k: usize, name: &'static str) -> Res
         Err(BadRow::overflow(k, name))
     }
 }
-

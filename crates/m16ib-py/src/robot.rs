@@ -110,7 +110,8 @@ impl PyRobot {
             }
             let r = single(robot, &x);
             if !r.iter().all(|x| x.is_finite()) {
-                let why = if K == 1 { format!("{} is too large", args[0].0) } else { "the inputs are too large".into() };
+                let why =
+                    if K == 1 { format!("{} is too large", args[0].0) } else { "the inputs are too large".into() };
                 return Err(value_error(out_name, format!("the result is not finite: {why}")));
             }
             Ok(match out_shape {
