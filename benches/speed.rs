@@ -182,11 +182,27 @@ fn peak_gflops() -> Option<(f64, usize)> {
         macro_rules! chains {
             ($fma:ident, $set:ident, $add:expr) => {{
                 let (m, c) = ($set(black_box(0.999_999_9)), $set(black_box(1e-7)));
-                let (mut a0, mut a1, mut a2, mut a3, mut a4, mut a5) = ($set(1.0), $set(1.1), $set(1.2), $set(1.3), $set(1.4), $set(1.5));
-                let (mut a6, mut a7, mut a8, mut a9, mut a10, mut a11) = ($set(1.6), $set(1.7), $set(1.8), $set(1.9), $set(2.0), $set(2.1));
+                let (mut a0, mut a1, mut a2, mut a3, mut a4, mut a5) =
+                    ($set(1.0), $set(1.1), $set(1.2), $set(1.3), $set(1.4), $set(1.5));
+                let (mut a6, mut a7, mut a8, mut a9, mut a10, mut a11) =
+                    ($set(1.6), $set(1.7), $set(1.8), $set(1.9), $set(2.0), $set(2.1));
                 for _ in 0..ROUNDS {
-                    (a0, a1, a2, a3, a4, a5) = ($fma(a0, m, c), $fma(a1, m, c), $fma(a2, m, c), $fma(a3, m, c), $fma(a4, m, c), $fma(a5, m, c));
-                    (a6, a7, a8, a9, a10, a11) = ($fma(a6, m, c), $fma(a7, m, c), $fma(a8, m, c), $fma(a9, m, c), $fma(a10, m, c), $fma(a11, m, c));
+                    (a0, a1, a2, a3, a4, a5) = (
+                        $fma(a0, m, c),
+                        $fma(a1, m, c),
+                        $fma(a2, m, c),
+                        $fma(a3, m, c),
+                        $fma(a4, m, c),
+                        $fma(a5, m, c),
+                    );
+                    (a6, a7, a8, a9, a10, a11) = (
+                        $fma(a6, m, c),
+                        $fma(a7, m, c),
+                        $fma(a8, m, c),
+                        $fma(a9, m, c),
+                        $fma(a10, m, c),
+                        $fma(a11, m, c),
+                    );
                 }
                 [a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11].into_iter().map($add).sum::<f64>()
             }};
@@ -215,7 +231,13 @@ fn peak_gflops() -> Option<(f64, usize)> {
         for _ in 0..5 {
             let t0 = std::time::Instant::now();
             // SAFETY: the processor has the features, checked above.
-            black_box(unsafe { if lanes == 8 { zmm() } else { ymm() } });
+            black_box(unsafe {
+                if lanes == 8 {
+                    zmm()
+                } else {
+                    ymm()
+                }
+            });
             best = best.min(t0.elapsed().as_secs_f64());
         }
         Some(((CHAINS * ROUNDS * lanes * 2) as f64 / best / 1e9, lanes))

@@ -27,11 +27,11 @@
 
 use nalgebra::Vector6;
 
+use crate::batch;
 use crate::consts::NJ;
 use crate::drives::Drives;
 use crate::error::{Error, Result};
 use crate::limits::Limits;
-use crate::batch;
 use crate::robot::Robot;
 use crate::spline::JointSpline;
 use crate::topp::{topp_ra, Profile, Row, Stage};
