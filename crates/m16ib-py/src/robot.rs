@@ -160,21 +160,6 @@ impl PyRobot {
         })?;
         Ok(out.into_any())
     }
-
-    /// [`Self::map_states`] for a function of the robot's dynamics: refused
-    /// first, naming the links, when the robot lacks inertial data.
-    fn map_dynamics<'py, const K: usize, const W: usize>(
-        &self,
-        py: Python<'py>,
-        args: [(&'static str, &Bound<'py, PyAny>); K],
-        out_name: &'static str,
-        out_shape: &[usize],
-        single: impl Fn(&Robot, &[Vector6<f64>; K]) -> [f64; W] + Sync,
-        batch: Option<Batch<K>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.robot.check_dynamics().map_err(core_error)?;
-        self.map_states(py, args, out_name, out_shape, single, batch)
-    }
 }
 
 /// A core batch function on the row-major rows of K inputs, into the output rows
@@ -680,7 +665,8 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.map_dynamics(
+        self.robot.check_dynamics().map_err(core_error)?;
+        self.map_states(
             py,
             [("q", q), ("qd", qd), ("qdd", qdd)],
             "rnea",
@@ -763,7 +749,8 @@ impl PyRobot {
     ///     `mass_matrix_batch` with the GIL released (split across cores for
     ///     N ≥ PARALLEL_THRESHOLD); `M[k]` equals `mass_matrix(q[k])` bit for bit.
     fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.map_dynamics(
+        self.robot.check_dynamics().map_err(core_error)?;
+        self.map_states(
             py,
             [("q", q)],
             "mass_matrix",
@@ -791,7 +778,8 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.map_dynamics(
+        self.robot.check_dynamics().map_err(core_error)?;
+        self.map_states(
             py,
             [("q", q), ("qd", qd)],
             "nonlinear_effects",
@@ -812,7 +800,8 @@ impl PyRobot {
     ///     PARALLEL_THRESHOLD): row k equals `gravity_torques(q[k])`, and
     ///     `rnea(q, 0, 0)`, bit for bit.
     fn gravity_torques<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.map_dynamics(py, [("q", q)], "gravity_torques", &[NJ], |r, [q]| r.gravity_torques(q).into(), None)
+        self.robot.check_dynamics().map_err(core_error)?;
+        self.map_states(py, [("q", q)], "gravity_torques", &[NJ], |r, [q]| r.gravity_torques(q).into(), None)
     }
 
     /// Forward dynamics θ̈ = M(θ)⁻¹ (τ − h(θ, θ̇)) by the articulated-body
@@ -839,7 +828,8 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.map_dynamics(
+        self.robot.check_dynamics().map_err(core_error)?;
+        self.map_states(
             py,
             [("q", q), ("qd", qd), ("tau", tau)],
             "forward_dynamics",
