@@ -65,6 +65,22 @@ def test_rnea_batch_names_the_lowest_bad_row_across_chunks(robot):
         robot.rnea(**args)
 
 
+@pytest.mark.parametrize("n, bad", [(2000, 500), (2000, 1500), (20000, 1500), (20000, 9000)])
+def test_a_bad_input_row_is_named_before_a_lower_overflow(robot, n, bad):
+    """A row whose finite inputs overflow does not hide a bad input further on,
+    in the same chunk of the batch or another, on one thread or across the pool."""
+    q, qd, qdd = np.zeros((n, 6)), np.zeros((n, 6)), np.zeros((n, 6))
+    qdd[5] = 1e308  # row 5's torques overflow
+    q[bad, 0] = np.nan
+    with pytest.raises(ValueError, match=f"^q: .*row {bad} "):
+        robot.rnea(q, qd, qdd)
+    with pytest.raises(ValueError, match=f"^q: .*row {bad} "):
+        robot.inverse_dynamics(q, qd, qdd)
+    q[bad, 0] = 0.0
+    with pytest.raises(ValueError, match="^rnea: .*row 5 "):
+        robot.rnea(q, qd, qdd)
+
+
 @pytest.mark.parametrize("arg", ["qd", "qdd"])
 def test_rnea_mismatched_shapes(robot, arg):
     for q, other in [(np.zeros((4, 6)), np.zeros((5, 6))), (Z, np.zeros((1, 6))), (np.zeros((3, 6)), Z)]:

@@ -32,38 +32,33 @@ impl BadRow {
     }
 }
 
-/// Calls `kernel(k, out_row)` for every state k = 0 … N−1, where `out_row` is
-/// row k of `out` (rows of `width` values). Returns the lowest refused row.
-pub fn for_each_row<F>(width: usize, out: &mut [f64], kernel: F) -> Result<(), BadRow>
-where
-    F: Fn(usize, &mut [f64]) -> Result<(), BadRow> + Sync,
-{
-    for_each_chunk(width, out, |first, rows| {
-        rows.chunks_exact_mut(width).enumerate().try_for_each(|(j, row)| kernel(first + j, row))
-    })
-}
-
-/// The row an error names, to keep the lowest of several chunks'.
+/// Which of two refused rows a batch reports: a bad input before any overflow
+/// (an overflow is only a fault of finite inputs), then the lowest row.
 pub trait AtRow: Send {
-    /// The row.
-    fn at_row(&self) -> usize;
+    /// (the row overflowed, the row): the least is reported.
+    fn key(&self) -> (bool, usize);
 }
 
 impl AtRow for BadRow {
-    fn at_row(&self) -> usize {
-        self.row
+    fn key(&self) -> (bool, usize) {
+        (self.overflow, self.row)
     }
 }
 
 impl AtRow for Stop {
-    fn at_row(&self) -> usize {
-        self.row()
+    fn key(&self) -> (bool, usize) {
+        match self {
+            Stop::Row(e) => e.key(),
+            Stop::Core(_) => (false, 0),
+        }
     }
 }
 
 /// Calls `kernel(first_row, rows)` on consecutive chunks of up to 1024 rows of
 /// `out` (rows of `width` values), across the rayon pool when there are at
-/// least [`PARALLEL_THRESHOLD`] rows. Returns the lowest refused row.
+/// least [`PARALLEL_THRESHOLD`] rows. Returns the error [`AtRow::key`] puts
+/// first: the lowest bad input row, else the lowest overflow. On one thread
+/// the chunks after a bad input are left undone.
 pub fn for_each_chunk<E: AtRow, F>(width: usize, out: &mut [f64], kernel: F) -> Result<(), E>
 where
     F: Fn(usize, &mut [f64]) -> Result<(), E> + Sync,
@@ -71,9 +66,19 @@ where
     let n = out.len() / width;
     let chunk = |c: usize, rows: &mut [f64]| kernel(c * CHUNK, rows).err();
     let first = if n >= PARALLEL_THRESHOLD {
-        out.par_chunks_mut(width * CHUNK).enumerate().filter_map(|(c, rows)| chunk(c, rows)).min_by_key(|e| e.at_row())
+        out.par_chunks_mut(width * CHUNK).enumerate().filter_map(|(c, rows)| chunk(c, rows)).min_by_key(|e| e.key())
     } else {
-        out.chunks_mut(width * CHUNK).enumerate().find_map(|(c, rows)| chunk(c, rows))
+        // In order: the first bad input is the lowest; an overflow may still give way to
+        // a bad input further on.
+        let mut overflow = None;
+        for (c, rows) in out.chunks_mut(width * CHUNK).enumerate() {
+            match chunk(c, rows) {
+                Some(e) if !e.key().0 => return Err(e),
+                Some(e) if overflow.is_none() => overflow = Some(e),
+                _ => {}
+            }
+        }
+        overflow
     };
     first.map_or(Ok(()), Err)
 }
@@ -83,8 +88,9 @@ where
 /// chunk by chunk of 1024 states, across the rayon pool from
 /// [`PARALLEL_THRESHOLD`] states. Each chunk's input rows are checked for NaN
 /// and infinity before the kernel sees them, and its results after (an
-/// overflow of `out_name`), while they are in cache. Returns the lowest
-/// refused row (named after the first input at fault), or the kernel's error.
+/// overflow of `out_name`), while they are in cache. Returns, as
+/// [`for_each_chunk`] orders them, the lowest bad input row (named after the
+/// first input at fault on it), else the lowest overflow, or the kernel's error.
 pub fn checked_chunks<const K: usize>(
     inputs: &[(&'static str, &[f64]); K],
     width: usize,
@@ -117,15 +123,6 @@ pub enum Stop {
     Core(m16ib_core::Error),
 }
 
-impl Stop {
-    fn row(&self) -> usize {
-        match self {
-            Stop::Row(e) => e.row,
-            Stop::Core(_) => 0,
-        }
-    }
-}
-
 impl From<BadRow> for Stop {
     fn from(e: BadRow) -> Self {
         Stop::Row(e)
@@ -148,26 +145,4 @@ pub fn first_non_finite(x: &[f64], width: usize) -> Option<usize> {
 #[inline]
 pub fn row(x: &[f64], k: usize) -> nalgebra::Vector6<f64> {
     nalgebra::Vector6::from_column_slice(&x[6 * k..6 * k + 6])
-}
-
-/// Row k of a row-major (N, 6) slice of input `name`, refused when not finite.
-#[inline]
-pub fn row6(x: &[f64], k: usize, name: &'static str) -> Result<nalgebra::Vector6<f64>, BadRow> {
-    let r = &x[6 * k..6 * k + 6];
-    if r.iter().all(|v| v.is_finite()) {
-        Ok(nalgebra::Vector6::from_column_slice(r))
-    } else {
-        Err(BadRow::input(k, name))
-    }
-}
-
-/// Copies `values` into `out`, refusing a non-finite result.
-#[inline]
-pub fn put(out: &mut [f64], values: &[f64], k: usize, name: &'static str) -> Result<(), BadRow> {
-    out.copy_from_slice(values);
-    if values.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(BadRow::overflow(k, name))
-    }
 }

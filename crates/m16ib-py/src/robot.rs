@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 use crate::arrays::{
     fast6, matrix3, new_array, rows3, rows4, rows6, same_shape, shaped, value_error, vector3, vector6, zeros, States,
 };
-use crate::batch::{checked_chunks, for_each_row, put, row, row6, BadRow, Stop};
+use crate::batch::{checked_chunks, row, BadRow, Stop};
 use crate::core_error;
 use crate::options::{ik_options, real};
 
@@ -725,13 +725,19 @@ impl PyRobot {
                     .and_then(|len| flat.try_reserve_exact(len).ok())
                     .ok_or_else(|| PyMemoryError::new_err(format!("no memory for {n} states' dynamics")))?;
                 flat.resize(n * DYN_WIDTH, 0.0);
+                let named = [("q", x), ("qd", xd), ("qdd", xdd)];
                 py.detach(|| {
-                    for_each_row(DYN_WIDTH, &mut flat, |k, row| {
-                        let v = kernel(&row6(x, k, "q")?, &row6(xd, k, "qd")?, &row6(xdd, k, "qdd")?);
-                        put(row, &v, k, "inverse_dynamics")
+                    checked_chunks(&named, DYN_WIDTH, &mut flat, "inverse_dynamics", |[x, xd, xdd], rows| {
+                        for (k, r) in rows.chunks_exact_mut(DYN_WIDTH).enumerate() {
+                            r.copy_from_slice(&kernel(&row(x, k), &row(xd, k), &row(xdd, k)));
+                        }
+                        Ok(())
                     })
                 })
-                .map_err(|e| bad_row_error(e, &[("q", x), ("qd", xd), ("qdd", xdd)]))?;
+                .map_err(|e| match e {
+                    Stop::Row(e) => bad_row_error(e, &named),
+                    Stop::Core(e) => internal(e),
+                })?;
                 (Some(n), flat)
             }
         };
