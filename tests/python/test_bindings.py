@@ -209,6 +209,22 @@ def test_inputs_of_any_real_dtype_and_layout(robot, rng):
     np.testing.assert_array_equal(robot.fk(f32), robot.fk(f32.astype(np.float64)))
 
 
+def test_masked_arrays_are_refused_and_other_subclasses_read(robot, rng, tmp_path):
+    """numpy.ma would hand over the values under its mask as numbers: refused,
+    naming the argument. Other ndarray subclasses (a memmap) are read as arrays."""
+    q = random_states(rng, robot, 3)
+    masked = np.ma.masked_array(q[0], mask=[0, 0, 1, 0, 0, 0])
+    for call in (lambda: robot.rnea(masked, q[0], q[0]), lambda: robot.fk(masked),
+                 lambda: robot.rnea(q, q, np.ma.masked_array(q)), lambda: robot.ik_all(np.ma.masked_array(np.eye(4)))):
+        with pytest.raises(ValueError, match="masked array") as e:
+            call()
+        assert str(e.value).split(":")[0] in ("q", "qdd", "pose")
+    mm = np.memmap(tmp_path / "q.bin", dtype=np.float64, mode="w+", shape=(3, 6))
+    mm[:] = q
+    np.testing.assert_array_equal(robot.rnea(mm[0], q[0], q[0]), robot.rnea(q[0], q[0], q[0]))
+    np.testing.assert_array_equal(robot.rnea(mm, q, q), robot.rnea(q, q, q))
+
+
 # --- lift ---------------------------------------------------------------------
 
 

@@ -7,7 +7,11 @@
 
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector6};
 use numpy::ndarray::{ArrayViewD, IxDyn};
-use numpy::npyffi::{array::PyArray_Check, flags::NPY_ARRAY_ALIGNED, objects::PyArrayObject};
+use numpy::npyffi::{
+    array::{PyArray_Check, PyArray_CheckExact},
+    flags::NPY_ARRAY_ALIGNED,
+    objects::PyArrayObject,
+};
 use numpy::PyArrayDescr;
 use numpy::{
     PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
@@ -33,6 +37,7 @@ pub fn shape_str(shape: &[usize]) -> String {
 /// converted by `numpy.asarray` (dtype kinds f, i, u only: no bool, complex,
 /// string or object arrays).
 pub fn f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+    refuse_masked(obj, name)?;
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         // Unaligned float64 data (np.frombuffer at an odd offset) takes the
         // converting path below, whose `astype` copy is aligned.
@@ -54,6 +59,26 @@ pub fn f64_array<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonl
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|e| cannot(e.into()))?;
     a.try_readonly().map_err(|e| value_error(name, e))
+}
+
+/// A `ValueError` for a masked array (`numpy.ma`): numpy's own functions read
+/// the values under its mask as numbers, which would give results for data
+/// the caller marked as missing. Only subclasses of ndarray are looked at.
+fn refuse_masked(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<()> {
+    let py = obj.py();
+    // SAFETY: a type check of a live object with the GIL held.
+    let subclass = unsafe { PyArray_Check(py, obj.as_ptr()) != 0 && PyArray_CheckExact(py, obj.as_ptr()) == 0 };
+    if subclass {
+        let masked = PyModule::import(py, "numpy.ma")?.getattr("MaskedArray")?;
+        if obj.is_instance(&masked)? {
+            return Err(value_error(
+                name,
+                "a masked array (numpy.ma) is not accepted: its masked values would be read as numbers; \
+                 pass arr.filled(value) or the rows you mean",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `[a, b, …]` for a message.
@@ -222,11 +247,12 @@ pub fn fast6(obj: &Bound<'_, PyAny>) -> Option<Vector6<f64>> {
     static FLOAT64: PyOnceLock<Py<PyArrayDescr>> = PyOnceLock::new();
     let py = obj.py();
     let float64 = FLOAT64.get_or_init(py, || numpy::dtype::<f64>(py).unbind()).as_ptr();
-    // SAFETY: `obj` is a live object; its fields are read only once PyArray_Check says it
+    // SAFETY: `obj` is a live object; its fields are read only once PyArray_CheckExact says it
     // is an ndarray, and the data only within its one dimension of 6, aligned, as strided.
     unsafe {
         let ptr = obj.as_ptr();
-        if PyArray_Check(py, ptr) == 0 {
+        // Exact ndarrays only: a subclass (a masked array, say) takes the general path.
+        if PyArray_CheckExact(py, ptr) == 0 {
             return None;
         }
         let a = &(*(ptr as *const PyArrayObject)).fields;
