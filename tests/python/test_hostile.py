@@ -76,14 +76,39 @@ def test_a_payload_inertia_that_is_not_positive_semi_definite_raises():
 
 @pytest.mark.skipif(not hasattr(signal, "SIGINT") or os.name != "posix", reason="needs POSIX signals")
 def test_an_unreachable_ik_can_be_interrupted(robot):
+    """Ctrl-C stops an IK that cannot converge. The key is pressed again every
+    0.2 s until the call gives up, as a user would: a press that lands before the
+    loop starts (while the arguments are read, on a slow machine) is taken by
+    the interpreter there, and a single press timed at 0.3 s once went unseen in
+    CI. Uninterrupted, the call would run about 20 s and fail without a
+    KeyboardInterrupt; a handler of this test's own ignores presses after it."""
     far = np.eye(4)
     far[0, 3] = 10.0  # 10 m away: never converges
-    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    armed = threading.Event()
+    armed.set()
+
+    def handler(signum, frame):
+        if armed.is_set():
+            raise KeyboardInterrupt
+
+    stop = threading.Event()
+
+    def press():
+        while not stop.wait(0.2):
+            os.kill(os.getpid(), signal.SIGINT)
+
+    presser = threading.Thread(target=press, daemon=True)
+    previous = signal.signal(signal.SIGINT, handler)
     start = time.monotonic()
-    timer.start()
     try:
+        presser.start()
         with pytest.raises(KeyboardInterrupt):
-            robot.ik(far, np.full(6, 0.1), max_iterations=10**9)
+            robot.ik(far, np.full(6, 0.1), max_iterations=3 * 10**7)
     finally:
-        timer.cancel()
+        armed.clear()
+        stop.set()
+        presser.join()
+        for _ in range(1000):  # let a press still pending reach the disarmed handler
+            pass
+        signal.signal(signal.SIGINT, previous)
     assert time.monotonic() - start < 10.0
