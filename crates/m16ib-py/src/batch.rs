@@ -32,36 +32,14 @@ impl BadRow {
     }
 }
 
-/// Which of two refused rows a batch reports: a bad input before any overflow
-/// (an overflow is only a fault of finite inputs), then the lowest row.
-pub trait AtRow: Send {
-    /// (the row overflowed, the row): the least is reported.
-    fn key(&self) -> (bool, usize);
-}
-
-impl AtRow for BadRow {
-    fn key(&self) -> (bool, usize) {
-        (self.overflow, self.row)
-    }
-}
-
-impl AtRow for Stop {
-    fn key(&self) -> (bool, usize) {
-        match self {
-            Stop::Row(e) => e.key(),
-            Stop::Core(_) => (false, 0),
-        }
-    }
-}
-
 /// Calls `kernel(first_row, rows)` on consecutive chunks of up to 1024 rows of
 /// `out` (rows of `width` values), across the rayon pool when there are at
-/// least [`PARALLEL_THRESHOLD`] rows. Returns the error [`AtRow::key`] puts
+/// least [`PARALLEL_THRESHOLD`] rows. Returns the error [`Stop::key`] puts
 /// first: the lowest bad input row, else the lowest overflow. On one thread
 /// the chunks after a bad input are left undone.
-pub fn for_each_chunk<E: AtRow, F>(width: usize, out: &mut [f64], kernel: F) -> Result<(), E>
+fn for_each_chunk<F>(width: usize, out: &mut [f64], kernel: F) -> Result<(), Stop>
 where
-    F: Fn(usize, &mut [f64]) -> Result<(), E> + Sync,
+    F: Fn(usize, &mut [f64]) -> Result<(), Stop> + Sync,
 {
     let n = out.len() / width;
     let chunk = |c: usize, rows: &mut [f64]| kernel(c * CHUNK, rows).err();
@@ -123,9 +101,15 @@ pub enum Stop {
     Core(m16ib_core::Error),
 }
 
-impl From<BadRow> for Stop {
-    fn from(e: BadRow) -> Self {
-        Stop::Row(e)
+impl Stop {
+    /// Which of two refused rows a batch reports: (the row overflowed, the row),
+    /// the least first; a bad input comes before any overflow, which is only a
+    /// fault of finite inputs.
+    fn key(&self) -> (bool, usize) {
+        match self {
+            Stop::Row(e) => (e.overflow, e.row),
+            Stop::Core(_) => (false, 0),
+        }
     }
 }
 
