@@ -43,7 +43,7 @@ use crate::error::{Error, Result};
 use crate::opw::{OpwGeometry, Planar};
 use crate::pose::{check_pose, Pose};
 use crate::robot::Robot;
-use crate::trig::atan2;
+use crate::trig::atan2_n;
 
 /// Where a solution counts as singular and its free angles are chosen (m for
 /// distances, else the sine of an angle).
@@ -188,9 +188,12 @@ fn sub2(a: Planar, b: Planar) -> Planar {
     [a[0] - b[0], a[1] - b[1]]
 }
 
-/// One arm solution (θ_1, θ_2, θ_3) before the wrist, with what the letters need.
+/// One arm solution before the wrist, with what the letters need; its angles
+/// come from the lanes of [`Angles`].
 struct Arm {
-    q: [f64; 3],
+    /// The θ_1 branch (0 or 1) and the elbow's sign ±1 (γ or −γ).
+    branch: usize,
+    elbow: f64,
     /// cos and sin of θ_1 and of θ_2 + σ_3 θ_3.
     r1: (f64, f64),
     r23: (f64, f64),
@@ -199,7 +202,51 @@ struct Arm {
     singular: Option<Singularity>,
 }
 
+/// The twenty angles of a pose's solutions as the arguments of atan2, solved
+/// side by side at the end ([`crate::trig::atan2_n`]): θ_1 and γ of the two
+/// shoulder branches, and θ_2, δ, θ_4 and θ_6 of each of the four arms. An
+/// unused lane holds atan2(0, 1).
+struct Angles {
+    y: [f64; LANES],
+    x: [f64; LANES],
+}
+
+const LANES: usize = 20;
+/// The first lane of each angle: θ_1 and γ by branch, the others by arm.
+const THETA1: usize = 0;
+const GAMMA: usize = 2;
+const THETA2: usize = 4;
+const DELTA: usize = 8;
+const THETA4: usize = 12;
+const THETA6: usize = 16;
+
+impl Angles {
+    fn set(&mut self, lane: usize, y: f64, x: f64) {
+        (self.y[lane], self.x[lane]) = (y, x);
+    }
+}
+
 fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<Vec<ClosedSolution>> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor supports AVX2, checked just above.
+            return unsafe { solve_avx2(robot, target, q_ref) };
+        }
+    }
+    solve_with(robot, target, q_ref)
+}
+
+// The same code compiled for AVX2: the atan2 lanes four wide, and `floor`/`ceil` one
+// instruction each (SSE4.1); the same arithmetic, so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn solve_avx2(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<Vec<ClosedSolution>> {
+    solve_with(robot, target, q_ref)
+}
+
+#[inline(always)]
+fn solve_with(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<Vec<ClosedSolution>> {
     let g = robot.opw()?;
     check_pose(target)?;
     let q7 = target.rotation.matrix();
@@ -244,12 +291,13 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
     }
 
     // Steps 3 and 4: θ_3 and θ_2 for each θ_1.
+    let mut lanes = Angles { y: [0.0; LANES], x: [1.0; LANES] };
     let v = sub2(g.c0, g.o3);
     let w = sub2(g.o2, g.o3);
     let (k2, c22) = (dot2(v, v), dot2(w, w));
     let (k, c2) = (k2.sqrt(), c22.sqrt());
     let mut na = 0;
-    for &(fc, co1, s1, shoulder) in &branches[..n1] {
+    for (branch, &(fc, co1, s1, shoulder)) in branches[..n1].iter().enumerate() {
         let p = [fc - g.o2[0], h - g.o2[1]];
         let d = (p[0] * p[0] + p[1] * p[1]).sqrt();
         if d > k + c2 + REACH_TOLERANCE {
@@ -264,8 +312,8 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
         let sin_g = (1.0 - cos_g * cos_g).max(0.0).sqrt();
         let elbow = sin_g <= SINGULARITY_TOLERANCE;
         let top = fc * g.forward >= 0.0;
-        // ∠(v, R(θ_3) v) = ∠(v, w) ± γ.
-        let (theta1, gamma) = (atan2(s1, co1), atan2(sin_g, cos_g));
+        lanes.set(THETA1 + branch, s1, co1);
+        lanes.set(GAMMA + branch, sin_g, cos_g); // ∠(v, R(θ_3) v) = ∠(v, w) ± γ
         for s in [1.0, -1.0] {
             let sg = s * sin_g;
             let t = [(cos_g * w[0] - sg * w[1]) * (k / c2), (sg * w[0] + cos_g * w[1]) * (k / c2)];
@@ -274,8 +322,7 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
             let (c2d, s2d) = (dot2(a, p), cross2(a, p));
             let dd = d * d;
             let (co2, s2) = if dd > 0.0 { (c2d / dd, s2d / dd) } else { (1.0, 0.0) };
-            let theta2 = atan2(s2, co2);
-            let theta3 = g.sigma3 * wrap(g.v_to_w + s * gamma);
+            lanes.set(THETA2 + na, s2, co2);
             // The elbow (axis 3) relative to axis 2 after θ_2: R(θ_2)(−w).
             let e = [-(co2 * w[0] - s2 * w[1]), -(s2 * w[0] + co2 * w[1])];
             let bend = g.forward * g.up * cross2(p, e) * if top { 1.0 } else { -1.0 };
@@ -287,7 +334,8 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
                 None
             };
             arms[na] = Some(Arm {
-                q: [theta1, theta2, theta3],
+                branch,
+                elbow: s,
                 r1: (co1, s1),
                 r23: (co2 * cb - s2 * sb, s2 * cb + co2 * sb),
                 top,
@@ -312,42 +360,55 @@ fn solve(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Result<V
     let (t6, t5) = (t * u6, t * u5);
     let u56 = u5.cross(&u6);
     let u65 = -u56;
-    let (sphi, cphi) = g.phi.sin_cos();
-    let mut out = Vec::with_capacity(2 * na);
-    for arm in arms.iter().flatten() {
+    let (sphi, cphi) = crate::trig::sin_cos(g.phi);
+    // θ_4 at a wrist singularity (the reference's, else 0), by arm.
+    let mut q4_fixed: [Option<f64>; 4] = [None; 4];
+    for (a, arm) in arms[..na].iter().flatten().enumerate() {
         let back = |v: &Vector3<f64>| rotate(&u2, arm.r23.0, -arm.r23.1, &rotate(&u1, arm.r1.0, -arm.r1.1, v));
         let (w6, w5) = (back(&t6), back(&t5));
         let (cd, sd) = (u4.dot(&w6), u4.cross(&w6).norm());
-        let delta = atan2(sd, cd);
-        let wrist_singular = sd <= SINGULARITY_TOLERANCE;
+        lanes.set(DELTA + a, sd, cd);
         // θ_5 = φ + δ, its cos and sin by the angle sum.
         let (c5, s5) = (cphi * cd - sphi * sd, sphi * cd + cphi * sd);
-        let q5 = g.phi + delta;
-        let (q4, s4, c4) = if wrist_singular {
+        let (s4, c4) = if sd <= SINGULARITY_TOLERANCE {
             let q4 = q_ref.map_or(0.0, |q| q[3]);
-            let (s4, c4) = q4.sin_cos();
-            (q4, s4, c4)
+            q4_fixed[a] = Some(q4);
+            crate::trig::sin_cos(q4)
         } else {
             // Both vectors' parts normal to u_4 (length sin δ), so that nothing cancels near J5 = 0.
             let v5 = u6 * c5 + u56 * s5;
             let (vp, wp) = (v5 - u4 * u4.dot(&v5), w6 - u4 * cd);
             let (y, x) = (u4.dot(&vp.cross(&wp)), vp.dot(&wp));
+            lanes.set(THETA4 + a, y, x);
             let r = (x * x + y * y).sqrt();
-            (atan2(y, x), y / r, x / r)
+            (y / r, x / r)
         };
         let m = rotate(&u5, c5, -s5, &rotate(&u4, c4, -s4, &w5));
-        let q6 = atan2(u65.dot(&m), u5.dot(&m));
-        let singular = if wrist_singular { Some(Singularity::Wrist) } else { arm.singular };
-        let [q1, q2, q3] = arm.q;
-        out.push(finish(robot, g, [q1, q2, q3, q4, q5, q6], arm, singular));
-        if !wrist_singular {
-            out.push(finish(robot, g, [q1, q2, q3, q4 + PI, 2.0 * g.phi - q5, q6 + PI], arm, arm.singular));
+        lanes.set(THETA6 + a, u65.dot(&m), u5.dot(&m));
+    }
+
+    let angle = atan2_n(&lanes.y, &lanes.x);
+    let mut out = Vec::with_capacity(2 * na);
+    for (a, arm) in arms[..na].iter().flatten().enumerate() {
+        let theta1 = angle[THETA1 + arm.branch];
+        let theta3 = g.sigma3 * wrap(g.v_to_w + arm.elbow * angle[GAMMA + arm.branch]);
+        let q = [theta1, angle[THETA2 + a], theta3];
+        let q5 = g.phi + angle[DELTA + a];
+        let q6 = angle[THETA6 + a];
+        match q4_fixed[a] {
+            Some(q4) => out.push(finish(robot, g, [q[0], q[1], q[2], q4, q5, q6], arm, Some(Singularity::Wrist))),
+            None => {
+                let q4 = angle[THETA4 + a];
+                out.push(finish(robot, g, [q[0], q[1], q[2], q4, q5, q6], arm, arm.singular));
+                out.push(finish(robot, g, [q[0], q[1], q[2], q4 + PI, 2.0 * g.phi - q5, q6 + PI], arm, arm.singular));
+            }
         }
     }
     Ok(out)
 }
 
 /// Wraps and shifts the angles, checks the ranges and names the configuration.
+#[inline(always)]
 fn finish(robot: &Robot, g: &OpwGeometry, q: [f64; NJ], arm: &Arm, singular: Option<Singularity>) -> ClosedSolution {
     let (lo, hi) = (robot.q_min(), robot.q_max());
     let mut q = q.map(wrap);

@@ -1,7 +1,7 @@
 //! sin and cos of an angle together, without branches, so that the six
 //! joints' (or several states') angles are computed side by side in SIMD
 //! registers in the hot loops (RNEA, FK); and atan2 without a library call,
-//! which the closed-form IK inlines (about twenty per pose).
+//! of which the closed-form IK takes twenty per pose side by side (`atan2_n`).
 //!
 //! Cody–Waite reduction r = (x − k·P1) − k·P23 with k = round(2x/π), P1 the
 //! first 33 bits of π/2 (k·P1 is exact for |k| < 2²⁰) and P23 the rest, then
@@ -159,17 +159,20 @@ const PI: (f64, f64) = (std::f64::consts::PI, 1.224_646_799_147_353_2e-16);
 /// non-finite or a huge (≥ 1e300) argument: `f64::atan2`'s conventions.
 #[inline(always)]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    // One test for a NaN, an infinity, a huge argument or both zero (the sum of two
-    // values below 1e300 cannot overflow).
-    let sum = ax + ay;
-    if sum.is_nan() || sum >= 1e300 || sum == 0.0 {
-        return y.atan2(x);
-    }
-    let steep = ay > ax;
-    let (a, b) = if steep { (ax, ay) } else { (ay, ax) };
-    let reduced = a > TAN_PI_8 * b;
-    let z = if reduced { a - b } else { a } / if reduced { a + b } else { b };
+    atan2_n(&[y], &[x])[0]
+}
+
+/// [`atan2`] of `N` pairs, each step on all of them at once (so that the
+/// steps compile to SIMD instructions, `N` lanes wide; the selections are
+/// blends), the same operations per pair as one [`atan2`]: the same bits.
+#[inline(always)]
+pub fn atan2_n<const N: usize>(y: &[f64; N], x: &[f64; N]) -> [f64; N] {
+    let each = |f: &dyn Fn(usize) -> f64| -> [f64; N] { std::array::from_fn(f) };
+    let (ax, ay) = (each(&|i| x[i].abs()), each(&|i| y[i].abs()));
+    let a = each(&|i| if ay[i] > ax[i] { ax[i] } else { ay[i] });
+    let b = each(&|i| if ay[i] > ax[i] { ay[i] } else { ax[i] });
+    let reduced = |i: usize| a[i] > TAN_PI_8 * b[i];
+    let z = each(&|i| if reduced(i) { a[i] - b[i] } else { a[i] } / if reduced(i) { a[i] + b[i] } else { b[i] });
     const Q: [f64; 10] = [
         -0.3333333333332844,
         0.1999999999885511,
@@ -182,18 +185,30 @@ pub fn atan2(y: f64, x: f64) -> f64 {
         -0.04348052215716462,
         0.021135373157693246,
     ];
-    let w = z * z;
-    let (w2, w4) = (w * w, w * w * (w * w));
-    let q = (Q[0] + Q[1] * w)
-        + w2 * (Q[2] + Q[3] * w)
-        + w4 * ((Q[4] + Q[5] * w) + w2 * (Q[6] + Q[7] * w) + w4 * (Q[8] + Q[9] * w));
-    let p = z + z * (w * q);
-    // r = atan(a/b) ∈ [0, π/4].
-    let (k, k_lo) = if reduced { PI_4 } else { (0.0, 0.0) };
-    let r = k + (p + k_lo);
-    let r = if steep { (PI_2.0 - r) + PI_2.1 } else { r };
-    let r = if x < 0.0 { (PI.0 - r) + PI.1 } else { r };
-    r.copysign(y)
+    let r = each(&|i| {
+        let (z, w) = (z[i], z[i] * z[i]);
+        let (w2, w4) = (w * w, w * w * (w * w));
+        let q = (Q[0] + Q[1] * w)
+            + w2 * (Q[2] + Q[3] * w)
+            + w4 * ((Q[4] + Q[5] * w) + w2 * (Q[6] + Q[7] * w) + w4 * (Q[8] + Q[9] * w));
+        let p = z + z * (w * q);
+        // r = atan(a/b) ∈ [0, π/4].
+        let (k, k_lo) = if reduced(i) { PI_4 } else { (0.0, 0.0) };
+        let r = k + (p + k_lo);
+        let r = if ay[i] > ax[i] { (PI_2.0 - r) + PI_2.1 } else { r };
+        let r = if x[i] < 0.0 { (PI.0 - r) + PI.1 } else { r };
+        r.copysign(y[i])
+    });
+    // One test per pair for a NaN, an infinity, a huge argument or both zero (the sum
+    // of two values below 1e300 cannot overflow): those take `f64::atan2`.
+    let mut r = r;
+    for i in 0..N {
+        let sum = ax[i] + ay[i];
+        if sum.is_nan() || sum >= 1e300 || sum == 0.0 {
+            r[i] = y[i].atan2(x[i]);
+        }
+    }
+    r
 }
 
 #[cfg(test)]
@@ -256,6 +271,27 @@ mod tests {
         assert!(worst < 4e-16, "worst error {worst:e}");
         // The multiply–adds are fused indeed: some results round otherwise than the plain kernel's.
         assert!(differ > 0, "the fused kernel gave the plain kernel's bits everywhere");
+    }
+
+    #[test]
+    fn atan2_n_gives_each_lane_the_bits_of_atan2() {
+        use super::{atan2, atan2_n};
+        let special = [0.0, -0.0, 1e-310, 1e300, f64::INFINITY, f64::NEG_INFINITY, f64::NAN, 0.414_213_562_373_095];
+        let mut k = 0;
+        for &y0 in &special {
+            for j in 0..20 {
+                let y: [f64; 20] = std::array::from_fn(|i| if i == j { y0 } else { ((k + 3 * i) as f64 * 0.71).sin() });
+                let x: [f64; 20] =
+                    std::array::from_fn(
+                        |i| if i == 19 - j { special[(i + k) % 8] } else { ((k + 5 * i) as f64).cos() },
+                    );
+                let lanes = atan2_n(&y, &x);
+                for i in 0..20 {
+                    assert_eq!(lanes[i].to_bits(), atan2(y[i], x[i]).to_bits(), "atan2({}, {})", y[i], x[i]);
+                }
+                k += 1;
+            }
+        }
     }
 
     #[test]
