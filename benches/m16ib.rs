@@ -37,6 +37,10 @@ fn benches(c: &mut Criterion) {
     c.bench_function("forward_dynamics", |b| {
         b.iter(|| robot.forward_dynamics(black_box(&q), black_box(&qd), black_box(&tau)))
     });
+    // The same θ̈ the second way, M⁻¹ (τ − h) by LTDL: what `simulate` integrates.
+    c.bench_function("forward_dynamics_cholesky", |b| {
+        b.iter(|| robot.forward_dynamics_cholesky(black_box(&q), black_box(&qd), black_box(&tau)))
+    });
     // 100 000 states in one call, one core and both; criterion's throughput gives states per second.
     let n = 100_000;
     let states: Vec<f64> = (0..6 * n).map(|i| ((i * 7919) % 1000) as f64 * 1e-3 - 0.5).collect();
@@ -113,7 +117,7 @@ fn benches(c: &mut Criterion) {
     });
 
     // The 10 s lift replayed through forward dynamics: RK4 at 1 kHz (40 steps per 0.04 s
-    // sample, 10 000 steps, 40 000 ABA calls) under the default PD loop. Real time is 10 s.
+    // sample, 10 000 steps, 40 000 forward-dynamics calls, LTDL) under the default PD loop. Real time is 10 s.
     let gains = Gains::critically_damped(&robot, &traj.q[0], DEFAULT_BANDWIDTH_HZ);
     let opts = SimOptions { gains, substeps: 40 };
     c.bench_function("simulate (10 s lift, RK4 at 1 kHz)", |b| {

@@ -98,6 +98,7 @@ const LAYERS: [(&str, &[&str]); 8] = [
             "crba",
             "nonlinear_effects",
             "aba",
+            "fd_cholesky",
             "batch",
             "motor",
             "spline",

@@ -180,6 +180,25 @@ fn forward_dynamics_equals_the_mass_matrix_solve() {
 }
 
 #[test]
+fn the_ltdl_solve_equals_the_articulated_body_algorithm() {
+    // Two formulations of θ̈: M⁻¹ (τ − h) by the LTDL factorisation, and ABA; both
+    // must also invert the reference recursion. With rotor inertias too, which enter
+    // ABA through D_i and the LTDL solve through M's diagonal.
+    let mut rng = Rng(108);
+    let mut cases = robots();
+    cases.push(("M-16iB with rotors", Robot::m16ib(2.0).with_armature([1.2, 2.5, 0.8, 0.1, 0.12, 0.05]).unwrap()));
+    for (name, robot) in cases {
+        for _ in 0..STATES {
+            let (q, qd, qdd) = state(&mut rng, &robot);
+            let tau = m16ib_core::rnea::rnea(&robot, &q, &qd, &qdd);
+            let (ltdl, aba) = (robot.forward_dynamics_cholesky(&q, &qd, &tau), robot.forward_dynamics(&q, &qd, &tau));
+            assert!(rel(&ltdl, &qdd) < 1e-10, "{name}: {ltdl} vs {qdd} at {q}, {qd}");
+            assert!(rel(&ltdl, &aba) < 1e-10, "{name}: {ltdl} vs ABA {aba} at {q}, {qd}");
+        }
+    }
+}
+
+#[test]
 fn nonlinear_effects_and_gravity_torques_are_the_recursion_at_rest() {
     let mut rng = Rng(107);
     for (name, robot) in robots() {

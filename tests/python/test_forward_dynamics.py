@@ -19,6 +19,7 @@ ARGS = {
     "nonlinear_effects": ("q", "qd"),
     "gravity_torques": ("q",),
     "forward_dynamics": ("q", "qd", "tau"),
+    "forward_dynamics_cholesky": ("q", "qd", "tau"),
 }
 
 
@@ -99,6 +100,24 @@ def test_forward_dynamics_is_m_inverse_of_tau_minus_h(robot, rng):
     ref = np.linalg.solve(robot.mass_matrix(q), (tau - robot.nonlinear_effects(q, qd))[..., None])[..., 0]
     fd = robot.forward_dynamics(q, qd, tau)
     np.testing.assert_allclose(fd, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+
+
+def test_the_ltdl_solve_equals_the_articulated_body_algorithm(robot, rng):
+    """forward_dynamics_cholesky (M⁻¹(τ − h) by LTDL) against ABA and numpy's solve, and
+    inverting rnea; one state and a batch row by row the same bits."""
+    inputs = random_inputs(rng, robot, 200)
+    q, qd, tau = inputs["q"], inputs["qd"], inputs["tau"]
+    ltdl = robot.forward_dynamics_cholesky(q, qd, tau)
+    assert ltdl.shape == (200, 6)
+    aba = robot.forward_dynamics(q, qd, tau)
+    np.testing.assert_allclose(ltdl, aba, rtol=0, atol=1e-10 * np.abs(aba).max())
+    ref = np.linalg.solve(robot.mass_matrix(q), (tau - robot.nonlinear_effects(q, qd))[..., None])[..., 0]
+    np.testing.assert_allclose(ltdl, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+    qdd = rng.normal(scale=5.0, size=(200, 6))
+    back = robot.forward_dynamics_cholesky(q, qd, robot.rnea(q, qd, qdd))
+    assert np.all(np.abs(back - qdd) <= 1e-9 * np.abs(qdd).max(axis=1, keepdims=True))
+    for k in range(0, 200, 37):
+        np.testing.assert_array_equal(robot.forward_dynamics_cholesky(q[k], qd[k], tau[k]), ltdl[k])
 
 
 def test_at_rest_under_gravity_torques_nothing_moves(robot, rng):
@@ -207,6 +226,8 @@ def test_forward_dynamics_overflow_is_an_error_not_a_nan(robot):
         robot.forward_dynamics(np.zeros((n, 6)), qd, np.zeros((n, 6)))
     with pytest.raises(ValueError, match="^nonlinear_effects: .*not finite"):
         robot.nonlinear_effects(Z, huge)
+    with pytest.raises(ValueError, match="^forward_dynamics_cholesky: .*row 1 "):
+        robot.forward_dynamics_cholesky(np.zeros((3, 6)), np.array([Z, huge, Z]), np.zeros((3, 6)))
 
 
 @pytest.mark.parametrize("name", list(ARGS))

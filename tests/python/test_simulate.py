@@ -49,7 +49,10 @@ def test_simulate_tracks_the_lift(traj, sim):
 def test_simulated_accelerations_are_the_forward_dynamics_of_the_applied_torques(sim):
     robot = sim.robot
     assert robot.payload == 2.0
-    np.testing.assert_array_equal(robot.forward_dynamics(sim.q, sim.qd, sim.tau), sim.qdd)
+    # The simulation integrates the LTDL form bit for bit; ABA gives the same to rounding.
+    np.testing.assert_array_equal(robot.forward_dynamics_cholesky(sim.q, sim.qd, sim.tau), sim.qdd)
+    aba = robot.forward_dynamics(sim.q, sim.qd, sim.tau)
+    np.testing.assert_allclose(aba, sim.qdd, rtol=0, atol=1e-10 * np.abs(sim.qdd).max())
 
 
 def test_flipped_gravity_torques_miss(traj, robot):

@@ -35,6 +35,7 @@
 //! | | [`crba`] | the joint-space inertia matrix M(θ): composite-rigid-body algorithm |
 //! | | [`nonlinear_effects`] | h(θ, θ̇) = C θ̇ + g and g(θ): the recursion at θ̈ = 0 |
 //! | | [`aba`] | forward dynamics θ̈(θ, θ̇, τ): articulated-body algorithm |
+//! | | [`fd_cholesky`] | the same θ̈ as M⁻¹(τ − h) by the LTDL factorisation (what `simulate` uses) |
 //! | | [`batch`] | RNEA, M(θ) and forward dynamics over many states, on every core |
 //! | | [`motor`] | what each motor delivers behind its gearbox: τ_m, ω_m |
 //! | | [`spline`] | the C² joint path through samples (natural cubic spline, chord-length knots) |
@@ -75,6 +76,7 @@ pub mod drives;
 pub mod drives_file;
 pub mod dynamics;
 pub mod error;
+pub mod fd_cholesky;
 pub mod fk;
 pub mod ik;
 pub mod ik_closed;
@@ -241,5 +243,20 @@ impl Robot {
     /// ```
     pub fn forward_dynamics(&self, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Vector6<f64> {
         aba::forward_dynamics(self, q, qd, tau)
+    }
+
+    /// The same θ̈ as [`Robot::forward_dynamics`], by M(θ)⁻¹ (τ − h(θ, θ̇)) with
+    /// the LTDL factorisation: [`fd_cholesky::forward_dynamics_cholesky`].
+    ///
+    /// ```
+    /// use m16ib_core::Robot;
+    /// use nalgebra::Vector6;
+    /// let robot = Robot::m16ib(2.0);
+    /// let (q, qd, tau) = (Vector6::new(0.1, -0.4, 0.3, 0.2, 0.5, -0.1), Vector6::repeat(0.5), Vector6::repeat(3.0));
+    /// let (aba, ltdl) = (robot.forward_dynamics(&q, &qd, &tau), robot.forward_dynamics_cholesky(&q, &qd, &tau));
+    /// assert!((aba - ltdl).amax() < 1e-10 * aba.amax());
+    /// ```
+    pub fn forward_dynamics_cholesky(&self, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Vector6<f64> {
+        fd_cholesky::forward_dynamics_cholesky(self, q, qd, tau)
     }
 }

@@ -4,10 +4,12 @@
 //!
 //! q̈ = FD(q, q̇, τ),   τ = τ_ff(t) + K_p (q_ref(t) − q) + K_d (q̇_ref(t) − q̇),
 //!
-//! with FD the articulated-body algorithm ([`crate::aba`]) and K_p, K_d
-//! diagonal ([`Gains`]; zero for an open-loop run), integrated by the classic
-//! fourth-order Runge–Kutta method with `substeps` fixed steps per sample
-//! interval.
+//! with FD forward dynamics as M(θ)⁻¹ (τ − h(θ, θ̇)) by the LTDL
+//! factorisation ([`crate::fd_cholesky`]; it equals the articulated-body
+//! algorithm of [`crate::aba`] to rounding and is the faster of the two for six
+//! joints) and K_p, K_d diagonal ([`Gains`]; zero for an open-loop run),
+//! integrated by the classic fourth-order Runge–Kutta method with `substeps`
+//! fixed steps per sample interval.
 //!
 //! Between two samples t_k, t_{k+1} = t_k + h of the plan:
 //! - τ_ff is interpolated linearly between τ_k and τ_{k+1} (error at most
@@ -214,7 +216,7 @@ pub fn simulate(robot: &Robot, plan: &Trajectory, opts: &SimOptions) -> Result<S
     let accel = |r: &Reference, q: &Vector6<f64>, qd: &Vector6<f64>| -> (Vector6<f64>, Vector6<f64>) {
         let (q_ref, qd_ref, tau_ff) = r;
         let tau = tau_ff + kp.component_mul(&(q_ref - q)) + kd.component_mul(&(qd_ref - qd));
-        (robot.forward_dynamics(q, qd, &tau), tau)
+        (robot.forward_dynamics_cholesky(q, qd, &tau), tau)
     };
 
     let mut sim = Simulation::default();

@@ -844,6 +844,40 @@ impl PyRobot {
             Some(|r, [x, xd, t], o| m16ib_core::batch::forward_dynamics_batch(r, x, xd, t, o, 1)),
         )
     }
+
+    /// The same θ̈ as `forward_dynamics`, the second way: M(θ)⁻¹ (τ − h(θ, θ̇))
+    /// with M by the composite-rigid-body algorithm, h by the recursion and
+    /// the LTDL factorisation (what `m16ib.simulate` integrates; faster for
+    /// six joints). Equal to `forward_dynamics` to rounding.
+    ///
+    /// Args:
+    ///     q: (6,) or (N, 6) joint angles θ (rad).
+    ///     qd: joint rates θ̇ (rad/s), same shape as q.
+    ///     tau: motor torques τ (N·m), same shape as q.
+    ///
+    /// Returns:
+    ///     θ̈ (rad/s²), the shape of q; a batch row by row with the GIL released.
+    ///
+    /// Raises:
+    ///     ValueError: a bad array (named), or a result that is not finite
+    ///         (the message starts with `forward_dynamics_cholesky`).
+    fn forward_dynamics_cholesky<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.robot.check_dynamics().map_err(core_error)?;
+        self.map_states(
+            py,
+            [("q", q), ("qd", qd), ("tau", tau)],
+            "forward_dynamics_cholesky",
+            &[NJ],
+            |r, [q, qd, tau]| r.forward_dynamics_cholesky(q, qd, tau).into(),
+            None,
+        )
+    }
 }
 
 /// The result of `Robot.inverse_dynamics`: torques and every member's state.
