@@ -34,7 +34,7 @@ use crate::error::{Error, Result};
 use crate::limits::Limits;
 use crate::robot::Robot;
 use crate::spline::JointSpline;
-use crate::topp::{topp_ra, Profile, Row, Stage};
+use crate::topp::{topp_ra, Constraints, Profile, Row};
 use crate::trajectory::Trajectory;
 
 /// What a constraint row or speed bound limits.
@@ -182,12 +182,12 @@ fn shrunk(limits: &Limits) -> Limits {
 
 /// The constraints at grid point s (see the module doc), `limits` shrunk: from
 /// the path's derivatives q′ = `d1`, q″ = `d2` there and the torque
-/// coefficients τ = a s̈ + b ṡ² + c ([`coefficients`]). Written into `st` (a
-/// default [`Stage`]) in place: a stage is a kilobyte, and 1000 of them are built per grid.
-fn stage(st: &mut Stage, at: &Point, s: f64, limits: &Limits, drives: Option<&Drives>) -> Result<()> {
+/// coefficients τ = a s̈ + b ṡ² + c ([`coefficients`]). Added to `st` as its next point.
+fn stage(st: &mut Constraints, at: &Point, s: f64, limits: &Limits, drives: Option<&Drives>) -> Result<()> {
     let k = 1.0 - SAFETY; // the drives' limits; `limits` come shrunk ([`shrunk`])
     let (d1, d2, [c, a, b]) = (&at.d1, &at.d2, &at.tau);
     check_static(c, s, limits, drives)?;
+    st.next_point();
     for j in 0..NJ {
         let joint = j + 1;
         if let Some(v) = limits.qd_max[j] {
@@ -214,7 +214,8 @@ fn stage(st: &mut Stage, at: &Point, s: f64, limits: &Limits, drives: Option<&Dr
         if let Some(d) = drives {
             if let Some(p) = d.peak_torque[j].map(|p| p * k) {
                 let (n, eta, jm) = (d.gear_ratio[j], d.efficiency[j], d.rotor_inertia[j]);
-                let speed = if st.x_max.is_finite() { n * d1[j].abs() * st.x_max.sqrt() } else { 0.0 };
+                let x_max = st.x_max(st.points() - 1).0;
+                let speed = if x_max.is_finite() { n * d1[j].abs() * x_max.sqrt() } else { 0.0 };
                 let friction = d.coulomb[j] + d.viscous[j] * speed;
                 for k in [1.0 / (n * eta), eta / n] {
                     st.push(Row {
@@ -297,11 +298,11 @@ fn check_static(g: &Vector6<f64>, s: f64, limits: &Limits, drives: Option<&Drive
 }
 
 /// The stage of every grid point.
-fn stages(robot: &Robot, path: &PathFn, s: &[f64], limits: &Limits, drives: Option<&Drives>) -> Result<Vec<Stage>> {
+fn stages(robot: &Robot, path: &PathFn, s: &[f64], limits: &Limits, drives: Option<&Drives>) -> Result<Constraints> {
     let points = coefficients(robot, path, s)?;
-    let mut stages = vec![Stage::default(); s.len()];
-    for ((st, p), &si) in stages.iter_mut().zip(&points).zip(s) {
-        stage(st, p, si, limits, drives)?;
+    let mut stages = Constraints::with_capacity(s.len(), 4 * NJ);
+    for (p, &si) in points.iter().zip(s) {
+        stage(&mut stages, p, si, limits, drives)?;
     }
     Ok(stages)
 }
@@ -313,11 +314,11 @@ fn solve(
     intervals: usize,
     limits: &Limits,
     drives: Option<&Drives>,
-) -> Result<(Profile, Vec<Stage>)> {
+) -> Result<(Profile, Constraints)> {
     let s: Vec<f64> = (0..=intervals).map(|i| i as f64 / intervals as f64).collect();
     let limits = &shrunk(limits);
     let stages = stages(robot, path, &s, limits, drives)?;
-    if stages.iter().all(|st| st.len == 0 && !st.x_max.is_finite()) {
+    if (0..stages.points()).all(|i| stages.rows(i).is_empty() && !stages.x_max(i).0.is_finite()) {
         return Err(Error::invalid(
             "limits",
             "none",
@@ -335,15 +336,16 @@ fn solve(
 
 /// Which limit binds on each grid interval: the row (or speed bound) with the
 /// least slack at (u_i, x_i), run-length encoded.
-fn bindings(profile: &Profile, stages: &[Stage]) -> Vec<Binding> {
+fn bindings(profile: &Profile, stages: &Constraints) -> Vec<Binding> {
     let mut out: Vec<Binding> = Vec::new();
-    for (i, st) in stages.iter().enumerate().take(profile.u.len()) {
+    for i in 0..profile.u.len().min(stages.points()) {
         let (u, x) = (profile.u[i], profile.x[i]);
         let mut best = (f64::INFINITY, u32::MAX);
-        if st.x_max.is_finite() && st.x_max > 0.0 {
-            best = ((st.x_max - x) / st.x_max, st.x_max_tag);
+        let (x_max, x_max_tag) = stages.x_max(i);
+        if x_max.is_finite() && x_max > 0.0 {
+            best = ((x_max - x) / x_max, x_max_tag);
         }
-        for r in &st.rows[..st.len] {
+        for r in stages.rows(i) {
             let v = r.a * u + r.b * x;
             let width = (r.hi - r.lo).abs().max(1e-300);
             let slack = (r.hi - v).min(v - r.lo) / width;
@@ -452,7 +454,7 @@ pub fn retime_path(
     traj.check_bounds("the retimed motion", || {
         "the path and limits ask for more than the model can compute".to_string()
     })?;
-    let x_max = stages.iter().map(|st| st.x_max).collect();
+    let x_max = stages.x_maxes().to_vec();
     let binding = bindings(&profile, &stages);
     Ok(Retimed { traj, profile, x_max, binding, slowdown })
 }

@@ -67,7 +67,7 @@ impl JointSpline {
         for k in 0..n - 1 {
             for f in [0.0, 0.5] {
                 let x = spline.s[k] + f * (spline.s[k + 1] - spline.s[k]);
-                let (_, d1, _) = spline.eval(x);
+                let (_, d1, _) = spline.eval_in(k, x);
                 if d1.norm() < MIN_RELATIVE_PATH_SPEED * total {
                     return Err(Error::invalid(
                         "trajectory",
@@ -84,16 +84,21 @@ impl JointSpline {
     pub fn eval(&self, s: f64) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
         let n = self.s.len();
         let s = s.clamp(0.0, 1.0);
-        // The interval [s_k, s_{k+1}] holding s.
-        let k = match self.s.binary_search_by(|x| x.partial_cmp(&s).unwrap_or(std::cmp::Ordering::Less)) {
-            Ok(k) => k.min(n - 2),
-            Err(k) => k.saturating_sub(1).min(n - 2),
-        };
+        // The interval [s_k, s_{k+1}] holding s: the last knot ≤ s (NaN gives the first).
+        let k = self.s.partition_point(|&x| x <= s).saturating_sub(1).min(n - 2);
+        self.eval_in(k, s)
+    }
+
+    /// q(s), q′(s), q″(s) by the cubic of interval k, [s_k, s_{k+1}].
+    #[inline]
+    fn eval_in(&self, k: usize, s: f64) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
         let h = self.s[k + 1] - self.s[k];
+        // Divided, not multiplied by 1/h: b = 1 and a = 0 exactly at a knot, so the knots' q are met exactly.
         let (a, b) = ((self.s[k + 1] - s) / h, (s - self.s[k]) / h);
+        let inv_h = 1.0 / h;
         let (q0, q1, m0, m1) = (&self.q[k], &self.q[k + 1], &self.m[k], &self.m[k + 1]);
         let q = q0 * a + q1 * b + (m0 * (a * a * a - a) + m1 * (b * b * b - b)) * (h * h / 6.0);
-        let d1 = (q1 - q0) / h + (m1 * (3.0 * b * b - 1.0) - m0 * (3.0 * a * a - 1.0)) * (h / 6.0);
+        let d1 = (q1 - q0) * inv_h + (m1 * (3.0 * b * b - 1.0) - m0 * (3.0 * a * a - 1.0)) * (h / 6.0);
         let d2 = m0 * a + m1 * b;
         (q, d1, d2)
     }

@@ -30,9 +30,6 @@
 
 use crate::error::{Error, Result};
 
-/// Most constraint rows at one grid point.
-pub const MAX_ROWS: usize = 24;
-
 /// One constraint row: lo ≤ a·u + b·x ≤ hi, and what it limits (for reports).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Row {
@@ -48,45 +45,83 @@ pub struct Row {
     pub tag: u32,
 }
 
-/// The constraints at one grid point.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Stage {
-    /// Rows 0 … `len`−1 are in force.
-    pub rows: [Row; MAX_ROWS],
-    /// Number of rows in force.
-    pub len: usize,
-    /// x̄: the largest ṡ² the speed bounds allow (+∞ for none).
-    pub x_max: f64,
-    /// What bounds x̄ (for reports).
-    pub x_max_tag: u32,
+/// The constraints at every grid point, point after point: the rows of one
+/// array (point i's are `rows(i)`) and each point's speed bound x̄_i. Built
+/// by [`Constraints::next_point`], then [`Constraints::push`] and
+/// [`Constraints::bound_x`] for that point.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Constraints {
+    rows: Vec<Row>,
+    /// Point i's rows are rows[start[i]..start[i + 1]] (the last point's run to the end).
+    start: Vec<usize>,
+    x_max: Vec<f64>,
+    x_max_tag: Vec<u32>,
 }
 
-impl Default for Stage {
-    fn default() -> Self {
-        Stage { rows: [Row::default(); MAX_ROWS], len: 0, x_max: f64::INFINITY, x_max_tag: u32::MAX }
+impl Constraints {
+    /// Room for `points` grid points of about `rows` rows each.
+    pub fn with_capacity(points: usize, rows: usize) -> Self {
+        Constraints {
+            rows: Vec::with_capacity(points * rows),
+            start: Vec::with_capacity(points),
+            x_max: Vec::with_capacity(points),
+            x_max_tag: Vec::with_capacity(points),
+        }
     }
-}
 
-impl Stage {
-    /// Adds a row (ignored when both bounds are infinite), scaled by 1/|a|
-    /// when it bounds u (the same constraint, with a = ±1: the passes then
-    /// need no division per row).
+    /// Starts the next grid point: no rows yet, x̄ = +∞.
+    pub fn next_point(&mut self) {
+        self.start.push(self.rows.len());
+        self.x_max.push(f64::INFINITY);
+        self.x_max_tag.push(u32::MAX);
+    }
+
+    /// The number of grid points.
+    pub fn points(&self) -> usize {
+        self.start.len()
+    }
+
+    /// Adds a row to the current point (ignored when both bounds are infinite),
+    /// scaled by 1/|a| when it bounds u (the same constraint, with a = ±1: the
+    /// passes then need no division per row).
     pub fn push(&mut self, row: Row) {
+        assert!(!self.start.is_empty(), "Constraints::push before next_point");
         if row.lo.is_finite() || row.hi.is_finite() {
-            assert!(self.len < MAX_ROWS, "more than {MAX_ROWS} constraint rows");
             let scale = if bounds_u(&row) { 1.0 / row.a.abs() } else { 1.0 };
-            self.rows[self.len] =
-                Row { a: row.a * scale, b: row.b * scale, lo: row.lo * scale, hi: row.hi * scale, tag: row.tag };
-            self.len += 1;
+            self.rows.push(Row {
+                a: row.a * scale,
+                b: row.b * scale,
+                lo: row.lo * scale,
+                hi: row.hi * scale,
+                tag: row.tag,
+            });
         }
     }
 
-    /// Lowers x̄ to `x` if that is lower.
+    /// Lowers the current point's x̄ to `x` if that is lower.
     pub fn bound_x(&mut self, x: f64, tag: u32) {
-        if x < self.x_max {
-            self.x_max = x;
-            self.x_max_tag = tag;
+        let (Some(m), Some(t)) = (self.x_max.last_mut(), self.x_max_tag.last_mut()) else {
+            panic!("Constraints::bound_x before next_point");
+        };
+        if x < *m {
+            (*m, *t) = (x, tag);
         }
+    }
+
+    /// Point i's rows.
+    pub fn rows(&self, i: usize) -> &[Row] {
+        let end = self.start.get(i + 1).copied().unwrap_or(self.rows.len());
+        &self.rows[self.start[i]..end]
+    }
+
+    /// Point i's x̄ (+∞ for none) and what bounds it.
+    pub fn x_max(&self, i: usize) -> (f64, u32) {
+        (self.x_max[i], self.x_max_tag[i])
+    }
+
+    /// x̄ of every point.
+    pub fn x_maxes(&self) -> &[f64] {
+        &self.x_max
     }
 }
 
@@ -125,68 +160,84 @@ struct Lin {
     beta: f64,
 }
 
-/// Bounds on u at one stage: `lower[..nl]` and `upper[..nu]`, reused from stage to stage.
-struct UBounds {
-    lower: [Lin; MAX_ROWS + 1],
-    nl: usize,
-    upper: [Lin; MAX_ROWS + 1],
-    nu: usize,
+/// Where one point's bounds on u lie in [`Lines`], and the range of x its
+/// rows without u leave.
+#[derive(Clone, Copy)]
+struct Span {
+    lower: usize,
+    n_lower: usize,
+    upper: usize,
+    n_upper: usize,
+    x_range: (f64, f64),
 }
 
-impl UBounds {
-    fn new() -> Self {
-        UBounds { lower: [Lin::default(); MAX_ROWS + 1], nl: 0, upper: [Lin::default(); MAX_ROWS + 1], nu: 0 }
-    }
-    fn lower(&self) -> &[Lin] {
-        &self.lower[..self.nl]
-    }
-    fn upper(&self) -> &[Lin] {
-        &self.upper[..self.nu]
-    }
+/// The bounds every point's rows put on u, as lines in x, built once for both
+/// passes. Each point's lower and upper lines are followed by one slot for the
+/// bound x + 2Δ_i u ∈ K_{i+1} (upper: only when k̄_{i+1} is finite), which the
+/// backward pass fills and the forward pass reads.
+struct Lines {
+    lower: Vec<Lin>,
+    upper: Vec<Lin>,
+    span: Vec<Span>,
 }
 
-/// The lower and upper bounds stage `st` puts on u as functions of x, with
-/// x + 2Δu ∈ [next_lo, next_hi], written into `out`; returns the x-range rows without u leave.
-fn bounds(st: &Stage, delta: f64, next: (f64, f64), out: &mut UBounds) -> (f64, f64) {
-    let UBounds { lower, nl, upper, nu } = out;
-    (*nl, *nu) = (0, 0);
-    let mut xr: (f64, f64) = (0.0, st.x_max);
-    for r in &st.rows[..st.len] {
-        if !bounds_u(r) {
-            // lo ≤ b x ≤ hi: a bound on x alone.
-            if r.b > 0.0 {
-                xr.0 = xr.0.max(r.lo / r.b);
-                xr.1 = xr.1.min(r.hi / r.b);
-            } else if r.b < 0.0 {
-                xr.0 = xr.0.max(r.hi / r.b);
-                xr.1 = xr.1.min(r.lo / r.b);
-            } else if r.lo > 0.0 || r.hi < 0.0 {
-                xr = (1.0, 0.0); // 0 ∉ [lo, hi]: infeasible
+impl Lines {
+    fn new(c: &Constraints) -> Lines {
+        let n = c.points();
+        let mut lines = Lines {
+            lower: Vec::with_capacity(c.rows.len() + n),
+            upper: Vec::with_capacity(c.rows.len() + n),
+            span: Vec::with_capacity(n),
+        };
+        for i in 0..n {
+            let (lower, upper) = (lines.lower.len(), lines.upper.len());
+            let mut x_range: (f64, f64) = (0.0, c.x_max[i]);
+            for r in c.rows(i) {
+                if !bounds_u(r) {
+                    // lo ≤ b x ≤ hi: a bound on x alone.
+                    if r.b > 0.0 {
+                        x_range.0 = x_range.0.max(r.lo / r.b);
+                        x_range.1 = x_range.1.min(r.hi / r.b);
+                    } else if r.b < 0.0 {
+                        x_range.0 = x_range.0.max(r.hi / r.b);
+                        x_range.1 = x_range.1.min(r.lo / r.b);
+                    } else if r.lo > 0.0 || r.hi < 0.0 {
+                        x_range = (1.0, 0.0); // 0 ∉ [lo, hi]: infeasible
+                    }
+                    continue;
+                }
+                // (lo − b x)/a and (hi − b x)/a; which is the lower bound depends on the sign of a.
+                let (l, h) = if r.a > 0.0 { (r.lo, r.hi) } else { (r.hi, r.lo) };
+                let inv = if r.a.abs() == 1.0 { r.a } else { 1.0 / r.a };
+                let beta = -r.b * inv;
+                if l.is_finite() {
+                    lines.lower.push(Lin { alpha: l * inv, beta });
+                }
+                if h.is_finite() {
+                    lines.upper.push(Lin { alpha: h * inv, beta });
+                }
             }
-            continue;
+            let (n_lower, n_upper) = (lines.lower.len() - lower, lines.upper.len() - upper);
+            lines.lower.push(Lin::default());
+            lines.upper.push(Lin::default());
+            lines.span.push(Span { lower, n_lower, upper, n_upper, x_range });
         }
-        // (lo − b x)/a and (hi − b x)/a; which is the lower bound depends on the sign of a.
-        let (l, h) = if r.a > 0.0 { (r.lo, r.hi) } else { (r.hi, r.lo) };
-        let inv = if r.a.abs() == 1.0 { r.a } else { 1.0 / r.a };
-        let beta = -r.b * inv;
-        if l.is_finite() {
-            lower[*nl] = Lin { alpha: l * inv, beta };
-            *nl += 1;
-        }
-        if h.is_finite() {
-            upper[*nu] = Lin { alpha: h * inv, beta };
-            *nu += 1;
-        }
+        lines
     }
-    // next_lo ≤ x + 2Δu ≤ next_hi
-    let k = 1.0 / (2.0 * delta);
-    lower[*nl] = Lin { alpha: next.0 * k, beta: -k };
-    *nl += 1;
-    if next.1.is_finite() {
-        upper[*nu] = Lin { alpha: next.1 * k, beta: -k };
-        *nu += 1;
+
+    /// Writes point i's bound x + 2Δ u ∈ [next.0, next.1] into its slots; returns
+    /// its lower and upper lines and the x-range of its other rows.
+    fn with_next(&mut self, i: usize, delta: f64, next: (f64, f64)) -> (&[Lin], &[Lin], (f64, f64)) {
+        let sp = self.span[i];
+        let k = 1.0 / (2.0 * delta);
+        self.lower[sp.lower + sp.n_lower] = Lin { alpha: next.0 * k, beta: -k };
+        let mut n_upper = sp.n_upper;
+        if next.1.is_finite() {
+            self.upper[sp.upper + n_upper] = Lin { alpha: next.1 * k, beta: -k };
+            n_upper += 1;
+        }
+        (&self.lower[sp.lower..=sp.lower + sp.n_lower], &self.upper[sp.upper..sp.upper + n_upper], sp.x_range)
     }
-    xr
 }
 
 /// The interval of x for which some u meets every bound (empty: lo > hi).
@@ -312,24 +363,25 @@ fn feasible_x_pairwise(lower: &[Lin], upper: &[Lin], xr: (f64, f64)) -> (f64, f6
 }
 
 /// The time-optimal profile over grid `s` (N + 1 points, increasing, from 0 to 1)
-/// with `stages[i]` the constraints at s_i. Fails with the grid index where no
+/// with `constraints` at each s_i. Fails with the grid index where no
 /// motion from rest can meet the constraints.
-pub fn topp_ra(s: &[f64], stages: &[Stage]) -> Result<Profile> {
+pub fn topp_ra(s: &[f64], constraints: &Constraints) -> Result<Profile> {
     let n = s.len();
-    if n < 2 || stages.len() != n || s.windows(2).any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+    if n < 2
+        || constraints.points() != n
+        || s.windows(2).any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
     {
         return Err(Error::invalid("grid", format!("{n} points"), "needs ≥ 2 increasing points and one stage each"));
     }
     // Backward pass: K_N = {0} ∩ Ω_N, then K_i from K_{i+1}.
     let mut k = vec![(0.0, 0.0); n];
-    let mut ub = UBounds::new();
-    let last = &stages[n - 1];
-    if last.x_max < 0.0 {
+    let mut lines = Lines::new(constraints);
+    if constraints.x_max[n - 1] < 0.0 {
         return Err(Error::invalid("grid", n - 1, "no state at rest meets the constraints at the end of the path"));
     }
     for i in (0..n - 1).rev() {
-        let xr = bounds(&stages[i], s[i + 1] - s[i], k[i + 1], &mut ub);
-        let xr = feasible_x(ub.lower(), ub.upper(), xr);
+        let (lower, upper, xr) = lines.with_next(i, s[i + 1] - s[i], k[i + 1]);
+        let xr = feasible_x(lower, upper, xr);
         if xr.0.is_nan() || xr.1.is_nan() || xr.0 > xr.1 {
             return Err(Error::invalid(
                 "grid",
@@ -342,15 +394,15 @@ pub fn topp_ra(s: &[f64], stages: &[Stage]) -> Result<Profile> {
     if k[0].0 > 0.0 {
         return Err(Error::invalid("grid", 0, "the path cannot start at rest under these constraints"));
     }
-    // Forward pass: the greatest u keeping x_{i+1} in K_{i+1}.
+    // Forward pass: the greatest u keeping x_{i+1} in K_{i+1} (the lines as the backward pass left them).
     let mut x = vec![0.0; n];
     let mut u = vec![0.0; n - 1];
     for i in 0..n - 1 {
         let delta = s[i + 1] - s[i];
-        bounds(&stages[i], delta, k[i + 1], &mut ub);
+        let (lower, upper, _) = lines.with_next(i, delta, k[i + 1]);
         let xi = x[i];
-        let lo = ub.lower().iter().map(|l| l.alpha + l.beta * xi).fold(f64::NEG_INFINITY, f64::max);
-        let hi = ub.upper().iter().map(|h| h.alpha + h.beta * xi).fold(f64::INFINITY, f64::min);
+        let lo = lower.iter().map(|l| l.alpha + l.beta * xi).fold(f64::NEG_INFINITY, f64::max);
+        let hi = upper.iter().map(|h| h.alpha + h.beta * xi).fold(f64::INFINITY, f64::min);
         let ui = if hi.is_finite() { hi.max(lo) } else { lo };
         // Rounding may leave x_{i+1} a hair outside K_{i+1}: clamp.
         let next = (xi + 2.0 * delta * ui).clamp(k[i + 1].0, k[i + 1].1).max(0.0);
