@@ -240,13 +240,18 @@ struct Point {
 }
 
 /// c = RNEA(q, 0, 0), a = RNEA(q, 0, q′) − c, b = RNEA(q, q′, q″) − c at every
-/// grid point s of `path` (q, q′, q″ = `path(s)`): the three recursions of each
-/// point are three rows of one [`batch::rnea_batch`] (several states per SIMD
-/// instruction), the rotors' share (armature) included as [`Robot::rnea`] adds it.
-fn coefficients(robot: &Robot, path: &PathFn, s: &[f64]) -> Result<Vec<Point>> {
+/// grid point s of `path` (q, q′, q″ = `path(s)`), into `out`: the three
+/// recursions of each point are three rows of one [`batch::rnea_batch`]
+/// (several states per SIMD instruction), the rotors' share (armature)
+/// included as [`Robot::rnea`] adds it. `buf` holds the batch's rows.
+fn coefficients(robot: &Robot, path: &PathFn, s: &[f64], buf: &mut Batch, out: &mut Vec<Point>) -> Result<()> {
     let rows = 3 * s.len() * NJ;
-    let (mut q, mut qd, mut qdd, mut tau) = (vec![0.0; rows], vec![0.0; rows], vec![0.0; rows], vec![0.0; rows]);
-    let mut points = Vec::with_capacity(s.len());
+    let Batch { q, qd, qdd, tau } = buf;
+    for v in [&mut *q, &mut *qd, &mut *qdd, &mut *tau] {
+        v.clear();
+        v.resize(rows, 0.0);
+    }
+    out.clear();
     for (i, &si) in s.iter().enumerate() {
         let (x, d1, d2) = path(si);
         let row = |k: usize| 3 * NJ * i + NJ * k..3 * NJ * i + NJ * (k + 1);
@@ -256,14 +261,23 @@ fn coefficients(robot: &Robot, path: &PathFn, s: &[f64]) -> Result<Vec<Point>> {
         qd[row(2)].copy_from_slice(d1.as_slice());
         qdd[row(1)].copy_from_slice(d1.as_slice());
         qdd[row(2)].copy_from_slice(d2.as_slice());
-        points.push(Point { d1, d2, tau: [Vector6::zeros(); 3] });
+        out.push(Point { d1, d2, tau: [Vector6::zeros(); 3] });
     }
-    batch::rnea_batch(robot, &q, &qd, &qdd, &mut tau, 1)?;
-    for (p, t) in points.iter_mut().zip(tau.chunks_exact(3 * NJ)) {
+    batch::rnea_batch(robot, q, qd, qdd, tau, 1)?;
+    for (p, t) in out.iter_mut().zip(tau.chunks_exact(3 * NJ)) {
         let c = Vector6::from_column_slice(&t[..NJ]);
         p.tau = [c, Vector6::from_column_slice(&t[NJ..2 * NJ]) - c, Vector6::from_column_slice(&t[2 * NJ..]) - c];
     }
-    Ok(points)
+    Ok(())
+}
+
+/// The rows of [`coefficients`]' batch, kept from block to block.
+#[derive(Default)]
+struct Batch {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
 }
 
 /// The static check: at rest the torques are g(q); a limit below them makes the path infeasible.
@@ -299,10 +313,19 @@ fn check_static(g: &Vector6<f64>, s: f64, limits: &Limits, drives: Option<&Drive
 
 /// The stage of every grid point.
 fn stages(robot: &Robot, path: &PathFn, s: &[f64], limits: &Limits, drives: Option<&Drives>) -> Result<Constraints> {
-    let points = coefficients(robot, path, s)?;
-    let mut stages = Constraints::with_capacity(s.len(), 4 * NJ);
-    for (p, &si) in points.iter().zip(s) {
-        stage(&mut stages, p, si, limits, drives)?;
+    // Rows per point: one per acceleration and torque limit, two per motor torque limit.
+    let count = |l: &[Option<f64>; NJ]| l.iter().flatten().count();
+    let motor = drives.map_or(0, |d| 2 * count(&d.peak_torque));
+    let mut stages = Constraints::with_capacity(s.len(), count(&limits.qdd_max) + count(&limits.tau_max) + motor);
+    // The coefficients a block of points at a time (a few kilobytes, in cache), each
+    // block's constraints made at once.
+    const BLOCK: usize = 64;
+    let (mut buf, mut points) = (Batch::default(), Vec::with_capacity(BLOCK));
+    for block in s.chunks(BLOCK) {
+        coefficients(robot, path, block, &mut buf, &mut points)?;
+        for (p, &si) in points.iter().zip(block) {
+            stage(&mut stages, p, si, limits, drives)?;
+        }
     }
     Ok(stages)
 }
@@ -317,15 +340,15 @@ fn solve(
 ) -> Result<(Profile, Constraints)> {
     let s: Vec<f64> = (0..=intervals).map(|i| i as f64 / intervals as f64).collect();
     let limits = &shrunk(limits);
-    let stages = stages(robot, path, &s, limits, drives)?;
-    if (0..stages.points()).all(|i| stages.rows(i).is_empty() && !stages.x_max(i).0.is_finite()) {
+    let mut stages = stages(robot, path, &s, limits, drives)?;
+    if stages.is_unbounded() {
         return Err(Error::invalid(
             "limits",
             "none",
             "no speed, acceleration or torque limit bounds the motion: there is no fastest one",
         ));
     }
-    let profile = topp_ra(&s, &stages).map_err(|e| match e {
+    let profile = topp_ra(&s, &mut stages).map_err(|e| match e {
         Error::InvalidParameter { value, reason, .. } => {
             Error::invalid("limits", format!("grid point {value}"), reason)
         }
@@ -339,20 +362,7 @@ fn solve(
 fn bindings(profile: &Profile, stages: &Constraints) -> Vec<Binding> {
     let mut out: Vec<Binding> = Vec::new();
     for i in 0..profile.u.len().min(stages.points()) {
-        let (u, x) = (profile.u[i], profile.x[i]);
-        let mut best = (f64::INFINITY, u32::MAX);
-        let (x_max, x_max_tag) = stages.x_max(i);
-        if x_max.is_finite() && x_max > 0.0 {
-            best = ((x_max - x) / x_max, x_max_tag);
-        }
-        for r in stages.rows(i) {
-            let v = r.a * u + r.b * x;
-            let width = (r.hi - r.lo).abs().max(1e-300);
-            let slack = (r.hi - v).min(v - r.lo) / width;
-            if slack < best.0 {
-                best = (slack, r.tag);
-            }
-        }
+        let best = stages.tightest(i, profile.u[i], profile.x[i]);
         let Some(limit) = Limit::from_tag(best.1) else { continue };
         let (s, t) = ((profile.s[i], profile.s[i + 1]), (profile.t[i], profile.t[i + 1]));
         match out.last_mut() {
@@ -454,7 +464,7 @@ pub fn retime_path(
     traj.check_bounds("the retimed motion", || {
         "the path and limits ask for more than the model can compute".to_string()
     })?;
-    let x_max = stages.x_maxes().to_vec();
+    let x_max = stages.x_maxes();
     let binding = bindings(&profile, &stages);
     Ok(Retimed { traj, profile, x_max, binding, slowdown })
 }

@@ -67,7 +67,7 @@ impl JointSpline {
         for k in 0..n - 1 {
             for f in [0.0, 0.5] {
                 let x = spline.s[k] + f * (spline.s[k + 1] - spline.s[k]);
-                let (_, d1, _) = spline.eval_in(k, x);
+                let d1 = spline.d1_in(k, x);
                 if d1.norm() < MIN_RELATIVE_PATH_SPEED * total {
                     return Err(Error::invalid(
                         "trajectory",
@@ -92,15 +92,27 @@ impl JointSpline {
     /// q(s), q′(s), q″(s) by the cubic of interval k, [s_k, s_{k+1}].
     #[inline]
     fn eval_in(&self, k: usize, s: f64) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
-        let h = self.s[k + 1] - self.s[k];
-        // Divided, not multiplied by 1/h: b = 1 and a = 0 exactly at a knot, so the knots' q are met exactly.
-        let (a, b) = ((self.s[k + 1] - s) / h, (s - self.s[k]) / h);
-        let inv_h = 1.0 / h;
+        let (h, a, b) = self.weights(k, s);
         let (q0, q1, m0, m1) = (&self.q[k], &self.q[k + 1], &self.m[k], &self.m[k + 1]);
         let q = q0 * a + q1 * b + (m0 * (a * a * a - a) + m1 * (b * b * b - b)) * (h * h / 6.0);
-        let d1 = (q1 - q0) * inv_h + (m1 * (3.0 * b * b - 1.0) - m0 * (3.0 * a * a - 1.0)) * (h / 6.0);
         let d2 = m0 * a + m1 * b;
-        (q, d1, d2)
+        (q, self.d1_in(k, s), d2)
+    }
+
+    /// q′(s) alone, by the cubic of interval k.
+    #[inline]
+    fn d1_in(&self, k: usize, s: f64) -> Vector6<f64> {
+        let (h, a, b) = self.weights(k, s);
+        let (q0, q1, m0, m1) = (&self.q[k], &self.q[k + 1], &self.m[k], &self.m[k + 1]);
+        (q1 - q0) * (1.0 / h) + (m1 * (3.0 * b * b - 1.0) - m0 * (3.0 * a * a - 1.0)) * (h / 6.0)
+    }
+
+    /// h = s_{k+1} − s_k and the weights a = (s_{k+1} − s)/h, b = (s − s_k)/h; divided, not
+    /// multiplied by 1/h, so that b = 1 and a = 0 exactly at a knot and its q is met exactly.
+    #[inline(always)]
+    fn weights(&self, k: usize, s: f64) -> (f64, f64, f64) {
+        let h = self.s[k + 1] - self.s[k];
+        (h, (self.s[k + 1] - s) / h, (s - self.s[k]) / h)
     }
 }
 

@@ -45,83 +45,169 @@ pub struct Row {
     pub tag: u32,
 }
 
-/// The constraints at every grid point, point after point: the rows of one
-/// array (point i's are `rows(i)`) and each point's speed bound x̄_i. Built
-/// by [`Constraints::next_point`], then [`Constraints::push`] and
+/// The bounds one row puts on u at a given x: lo + β·x ≤ u ≤ hi + β·x (lo may
+/// be −∞, hi +∞). Every bound on u is a line in x; the two of a row share β.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Band {
+    beta: f64,
+    lo: f64,
+    hi: f64,
+    tag: u32,
+}
+
+impl Band {
+    /// Its lower and upper bound on u at x.
+    #[inline(always)]
+    fn at(&self, x: f64) -> (f64, f64) {
+        let v = self.beta * x;
+        (self.lo + v, self.hi + v)
+    }
+}
+
+/// One grid point in [`Constraints`].
+#[derive(Clone, Copy, Debug)]
+struct Point {
+    /// Its bands are bands[start..start + len], then one slot (see [`Constraints`]).
+    start: usize,
+    len: usize,
+    /// x̄: the largest x the speed bounds allow, and what bounds it.
+    x_max: f64,
+    x_max_tag: u32,
+    /// The range of x its rows without u leave, and what bounds it above.
+    x_range: (f64, f64),
+    x_range_tag: u32,
+}
+
+/// The constraints at every grid point, point after point, each row kept as
+/// the [`Band`] it puts on u (rows without u as a range of x), in one array.
+/// Each point's bands are followed by one slot for the band x + 2Δ_i u ∈
+/// K_{i+1} (lo = k̲_{i+1}/2Δ_i, hi = k̄_{i+1}/2Δ_i, β = −1/2Δ_i), which the
+/// backward pass of [`topp_ra`] writes and the forward pass reads. Built by
+/// [`Constraints::next_point`], then [`Constraints::push`] and
 /// [`Constraints::bound_x`] for that point.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default)]
 pub struct Constraints {
-    rows: Vec<Row>,
-    /// Point i's rows are rows[start[i]..start[i + 1]] (the last point's run to the end).
-    start: Vec<usize>,
-    x_max: Vec<f64>,
-    x_max_tag: Vec<u32>,
+    bands: Vec<Band>,
+    points: Vec<Point>,
 }
 
 impl Constraints {
     /// Room for `points` grid points of about `rows` rows each.
     pub fn with_capacity(points: usize, rows: usize) -> Self {
-        Constraints {
-            rows: Vec::with_capacity(points * rows),
-            start: Vec::with_capacity(points),
-            x_max: Vec::with_capacity(points),
-            x_max_tag: Vec::with_capacity(points),
-        }
+        Constraints { bands: Vec::with_capacity(points * (rows + 1)), points: Vec::with_capacity(points) }
     }
 
     /// Starts the next grid point: no rows yet, x̄ = +∞.
     pub fn next_point(&mut self) {
-        self.start.push(self.rows.len());
-        self.x_max.push(f64::INFINITY);
-        self.x_max_tag.push(u32::MAX);
+        if !self.points.is_empty() {
+            self.bands.push(Band::default()); // the previous point's slot
+        }
+        self.points.push(Point {
+            start: self.bands.len(),
+            len: 0,
+            x_max: f64::INFINITY,
+            x_max_tag: u32::MAX,
+            x_range: (0.0, f64::INFINITY),
+            x_range_tag: u32::MAX,
+        });
     }
 
     /// The number of grid points.
     pub fn points(&self) -> usize {
-        self.start.len()
+        self.points.len()
     }
 
-    /// Adds a row to the current point (ignored when both bounds are infinite),
-    /// scaled by 1/|a| when it bounds u (the same constraint, with a = ±1: the
-    /// passes then need no division per row).
-    pub fn push(&mut self, row: Row) {
-        assert!(!self.start.is_empty(), "Constraints::push before next_point");
-        if row.lo.is_finite() || row.hi.is_finite() {
-            let scale = if bounds_u(&row) { 1.0 / row.a.abs() } else { 1.0 };
-            self.rows.push(Row {
-                a: row.a * scale,
-                b: row.b * scale,
-                lo: row.lo * scale,
-                hi: row.hi * scale,
-                tag: row.tag,
-            });
+    /// True when no point's rows or speed bounds put an upper bound on u or x.
+    pub fn is_unbounded(&self) -> bool {
+        self.points.iter().all(|p| p.len == 0 && p.x_max == f64::INFINITY && p.x_range.1 == f64::INFINITY)
+    }
+
+    /// Adds a row to the current point (ignored when both bounds are infinite).
+    #[inline(always)]
+    pub fn push(&mut self, r: Row) {
+        let Some(p) = self.points.last_mut() else {
+            panic!("Constraints::push before next_point");
+        };
+        if !(r.lo.is_finite() || r.hi.is_finite()) {
+            return;
         }
+        if !bounds_u(&r) {
+            // lo ≤ b x ≤ hi: a bound on x alone.
+            let (lo, hi) = if r.b > 0.0 {
+                (r.lo / r.b, r.hi / r.b)
+            } else if r.b < 0.0 {
+                (r.hi / r.b, r.lo / r.b)
+            } else if r.lo > 0.0 || r.hi < 0.0 {
+                (1.0, 0.0) // 0 ∉ [lo, hi]: infeasible
+            } else {
+                (f64::NEG_INFINITY, f64::INFINITY)
+            };
+            p.x_range.0 = p.x_range.0.max(lo);
+            if hi < p.x_range.1 {
+                (p.x_range.1, p.x_range_tag) = (hi, r.tag);
+            }
+            return;
+        }
+        // (lo − b x)/a and (hi − b x)/a; which is the lower bound depends on the sign of a.
+        let (l, h) = if r.a > 0.0 { (r.lo, r.hi) } else { (r.hi, r.lo) };
+        let inv = 1.0 / r.a;
+        self.bands.push(Band { beta: -r.b * inv, lo: l * inv, hi: h * inv, tag: r.tag });
+        p.len += 1;
     }
 
     /// Lowers the current point's x̄ to `x` if that is lower.
     pub fn bound_x(&mut self, x: f64, tag: u32) {
-        let (Some(m), Some(t)) = (self.x_max.last_mut(), self.x_max_tag.last_mut()) else {
+        let Some(p) = self.points.last_mut() else {
             panic!("Constraints::bound_x before next_point");
         };
-        if x < *m {
-            (*m, *t) = (x, tag);
+        if x < p.x_max {
+            (p.x_max, p.x_max_tag) = (x, tag);
         }
-    }
-
-    /// Point i's rows.
-    pub fn rows(&self, i: usize) -> &[Row] {
-        let end = self.start.get(i + 1).copied().unwrap_or(self.rows.len());
-        &self.rows[self.start[i]..end]
     }
 
     /// Point i's x̄ (+∞ for none) and what bounds it.
     pub fn x_max(&self, i: usize) -> (f64, u32) {
-        (self.x_max[i], self.x_max_tag[i])
+        (self.points[i].x_max, self.points[i].x_max_tag)
     }
 
     /// x̄ of every point.
-    pub fn x_maxes(&self) -> &[f64] {
-        &self.x_max
+    pub fn x_maxes(&self) -> Vec<f64> {
+        self.points.iter().map(|p| p.x_max).collect()
+    }
+
+    /// The constraint with the least slack at point i for (u, x), relative to the
+    /// width of what it allows (0: active), and its tag: the speed bound, the rows
+    /// without u and each row's band.
+    pub fn tightest(&self, i: usize, u: f64, x: f64) -> (f64, u32) {
+        let p = &self.points[i];
+        // The least slack / width, compared crosswise (widths > 0): one division in all.
+        let mut best = (f64::INFINITY, 1.0, u32::MAX);
+        let mut consider = |slack: f64, width: f64, tag: u32| {
+            if slack * best.1 < best.0 * width {
+                best = (slack, width, tag);
+            }
+        };
+        if p.x_max.is_finite() && p.x_max > 0.0 {
+            consider(p.x_max - x, p.x_max, p.x_max_tag);
+        }
+        if p.x_range.1.is_finite() && p.x_range.1 > 0.0 {
+            consider(p.x_range.1 - x, p.x_range.1, p.x_range_tag);
+        }
+        for b in &self.bands[p.start..p.start + p.len] {
+            let (lo, hi) = b.at(x);
+            consider((hi - u).min(u - lo), (b.hi - b.lo).max(1e-300), b.tag);
+        }
+        (best.0 / best.1, best.2)
+    }
+
+    /// Writes point i's band x + 2Δ u ∈ [next.0, next.1] into its slot (i below
+    /// the last point); returns its bands and the range of x its speed bound and
+    /// rows without u leave.
+    fn with_next(&mut self, i: usize, delta: f64, next: (f64, f64)) -> (&[Band], (f64, f64)) {
+        let p = self.points[i];
+        let k = 1.0 / (2.0 * delta);
+        self.bands[p.start + p.len] = Band { beta: -k, lo: next.0 * k, hi: next.1 * k, tag: u32::MAX };
+        (&self.bands[p.start..=p.start + p.len], (p.x_range.0, p.x_range.1.min(p.x_max)))
     }
 }
 
@@ -153,113 +239,27 @@ impl Profile {
     }
 }
 
-/// Bounds on u, each α + β·x.
-#[derive(Clone, Copy, Default)]
-struct Lin {
-    alpha: f64,
-    beta: f64,
-}
-
-/// Where one point's bounds on u lie in [`Lines`], and the range of x its
-/// rows without u leave.
-#[derive(Clone, Copy)]
-struct Span {
-    lower: usize,
-    n_lower: usize,
-    upper: usize,
-    n_upper: usize,
-    x_range: (f64, f64),
-}
-
-/// The bounds every point's rows put on u, as lines in x, built once for both
-/// passes. Each point's lower and upper lines are followed by one slot for the
-/// bound x + 2Δ_i u ∈ K_{i+1} (upper: only when k̄_{i+1} is finite), which the
-/// backward pass fills and the forward pass reads.
-struct Lines {
-    lower: Vec<Lin>,
-    upper: Vec<Lin>,
-    span: Vec<Span>,
-}
-
-impl Lines {
-    fn new(c: &Constraints) -> Lines {
-        let n = c.points();
-        let mut lines = Lines {
-            lower: Vec::with_capacity(c.rows.len() + n),
-            upper: Vec::with_capacity(c.rows.len() + n),
-            span: Vec::with_capacity(n),
-        };
-        for i in 0..n {
-            let (lower, upper) = (lines.lower.len(), lines.upper.len());
-            let mut x_range: (f64, f64) = (0.0, c.x_max[i]);
-            for r in c.rows(i) {
-                if !bounds_u(r) {
-                    // lo ≤ b x ≤ hi: a bound on x alone.
-                    if r.b > 0.0 {
-                        x_range.0 = x_range.0.max(r.lo / r.b);
-                        x_range.1 = x_range.1.min(r.hi / r.b);
-                    } else if r.b < 0.0 {
-                        x_range.0 = x_range.0.max(r.hi / r.b);
-                        x_range.1 = x_range.1.min(r.lo / r.b);
-                    } else if r.lo > 0.0 || r.hi < 0.0 {
-                        x_range = (1.0, 0.0); // 0 ∉ [lo, hi]: infeasible
-                    }
-                    continue;
-                }
-                // (lo − b x)/a and (hi − b x)/a; which is the lower bound depends on the sign of a.
-                let (l, h) = if r.a > 0.0 { (r.lo, r.hi) } else { (r.hi, r.lo) };
-                let inv = if r.a.abs() == 1.0 { r.a } else { 1.0 / r.a };
-                let beta = -r.b * inv;
-                if l.is_finite() {
-                    lines.lower.push(Lin { alpha: l * inv, beta });
-                }
-                if h.is_finite() {
-                    lines.upper.push(Lin { alpha: h * inv, beta });
-                }
-            }
-            let (n_lower, n_upper) = (lines.lower.len() - lower, lines.upper.len() - upper);
-            lines.lower.push(Lin::default());
-            lines.upper.push(Lin::default());
-            lines.span.push(Span { lower, n_lower, upper, n_upper, x_range });
-        }
-        lines
-    }
-
-    /// Writes point i's bound x + 2Δ u ∈ [next.0, next.1] into its slots; returns
-    /// its lower and upper lines and the x-range of its other rows.
-    fn with_next(&mut self, i: usize, delta: f64, next: (f64, f64)) -> (&[Lin], &[Lin], (f64, f64)) {
-        let sp = self.span[i];
-        let k = 1.0 / (2.0 * delta);
-        self.lower[sp.lower + sp.n_lower] = Lin { alpha: next.0 * k, beta: -k };
-        let mut n_upper = sp.n_upper;
-        if next.1.is_finite() {
-            self.upper[sp.upper + n_upper] = Lin { alpha: next.1 * k, beta: -k };
-            n_upper += 1;
-        }
-        (&self.lower[sp.lower..=sp.lower + sp.n_lower], &self.upper[sp.upper..sp.upper + n_upper], sp.x_range)
-    }
-}
-
-/// The interval of x for which some u meets every bound (empty: lo > hi).
+/// The interval of x for which some u meets every band (empty: lo > hi).
 ///
-/// φ(x) = max_j L_j(x) − min_k H_k(x) is convex and piecewise linear, and x is
-/// feasible exactly when φ(x) ≤ 0, so the feasible x form an interval. Each end
-/// is found by Newton's method on φ from outside the interval ([`edge`]): from
-/// x̄ of the speed bounds downwards and from x̲ upwards. A tangent of a convex
-/// function lies below it, so no step overshoots the edge, and each step lands
-/// on a crossing of two lines: a few steps over the m lines instead of the m²
-/// pairs of the direct formulation ([`feasible_x_pairwise`], kept as the
-/// tests' reference and as the fallback).
-fn feasible_x(lower: &[Lin], upper: &[Lin], xr: (f64, f64)) -> (f64, f64) {
+/// φ(x) = max_j L_j(x) − min_k H_k(x) over the bands' lower bounds L_j and
+/// upper bounds H_k is convex and piecewise linear, and x is feasible exactly
+/// when φ(x) ≤ 0, so the feasible x form an interval. Each end is found by
+/// Newton's method on φ from outside the interval ([`edge`]): from x̄ of the
+/// speed bounds downwards and from x̲ upwards. A tangent of a convex function
+/// lies below it, so no step overshoots the edge, and each step lands on a
+/// crossing of two lines: a few steps over the m bands instead of the m² pairs
+/// of the direct formulation ([`feasible_x_pairwise`], kept as the tests'
+/// reference and as the fallback). Infinite bounds (one-sided rows) never bind.
+fn feasible_x(bands: &[Band], xr: (f64, f64)) -> (f64, f64) {
     const EMPTY: (f64, f64) = (1.0, 0.0);
     if xr.0.is_nan() || xr.1.is_nan() || xr.0 > xr.1 {
         return EMPTY;
     }
-    let cap = 2 * (lower.len() + upper.len()) + 4;
-    match (edge(lower, upper, xr.1, -1.0, cap), edge(lower, upper, xr.0, 1.0, cap)) {
+    let cap = 4 * bands.len() + 4;
+    match (edge(bands, xr.1, -1.0, cap), edge(bands, xr.0, 1.0, cap)) {
         (Edge::At(hi), Edge::At(lo)) if lo <= hi => (lo.max(xr.0), hi.min(xr.1)),
         (Edge::Empty, _) | (_, Edge::Empty) => EMPTY,
-        _ => feasible_x_pairwise(lower, upper, xr),
+        _ => feasible_x_pairwise(bands, xr),
     }
 }
 
@@ -277,27 +277,31 @@ enum Edge {
 /// The end of {x : φ(x) ≤ 0} reached from `start` moving in `dir` (−1: down
 /// from an upper bound, possibly +∞; +1: up from a lower bound), by Newton
 /// steps on φ with its one-sided slope in the direction of travel.
-fn edge(lower: &[Lin], upper: &[Lin], start: f64, dir: f64, cap: usize) -> Edge {
-    if lower.is_empty() || upper.is_empty() {
+fn edge(bands: &[Band], start: f64, dir: f64, cap: usize) -> Edge {
+    let finite_lo = bands.iter().filter(|b| b.lo.is_finite());
+    let finite_hi = bands.iter().filter(|b| b.hi.is_finite());
+    if finite_lo.clone().next().is_none() || finite_hi.clone().next().is_none() {
         return Edge::At(start); // φ = −∞: every x is feasible
     }
     let mut x = start;
     if x == f64::INFINITY {
         // From +∞: the lines that dominate there, the greatest slope among the lower
         // bounds and the least among the upper ones (ties by the offset).
-        let key = |c: &&Lin| (c.beta, c.alpha);
-        let by = |a: &&Lin, b: &&Lin| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal);
-        let (Some(l), Some(h)) = (lower.iter().max_by(by), upper.iter().min_by(by)) else {
+        let by = |key: fn(&Band) -> (f64, f64)| {
+            move |a: &&Band, b: &&Band| key(a).partial_cmp(&key(b)).unwrap_or(std::cmp::Ordering::Equal)
+        };
+        let (Some(l), Some(h)) = (finite_lo.max_by(by(|b| (b.beta, b.lo))), finite_hi.min_by(by(|b| (b.beta, b.hi))))
+        else {
             return Edge::GaveUp;
         };
         let c = l.beta - h.beta;
-        if c < 0.0 || (c == 0.0 && l.alpha <= h.alpha) {
+        if c < 0.0 || (c == 0.0 && l.lo <= h.hi) {
             return Edge::At(x); // φ ≤ 0 far out: unbounded
         }
         if c == 0.0 {
             return Edge::Empty; // φ non-increasing and positive at +∞: positive everywhere
         }
-        x = (h.alpha - l.alpha) / c;
+        x = (h.hi - l.lo) / c;
     }
     if !x.is_finite() {
         return Edge::GaveUp;
@@ -305,28 +309,25 @@ fn edge(lower: &[Lin], upper: &[Lin], start: f64, dir: f64, cap: usize) -> Edge 
     for _ in 0..cap {
         // The active lines at x: the greatest lower bound and the least upper bound,
         // ties broken towards the slope seen when moving in `dir`.
-        let (mut fl, mut l) = (f64::NEG_INFINITY, lower[0]);
-        for c in lower {
-            let v = c.alpha + c.beta * x;
-            if v > fl || (v == fl && dir * c.beta > dir * l.beta) {
-                (fl, l) = (v, *c);
+        let (mut fl, mut l) = (f64::NEG_INFINITY, (0.0, 0.0));
+        let (mut gh, mut h) = (f64::INFINITY, (0.0, 0.0));
+        for b in bands {
+            let (lo, hi) = b.at(x);
+            if lo > fl || (lo == fl && dir * b.beta > dir * l.1) {
+                (fl, l) = (lo, (b.lo, b.beta));
             }
-        }
-        let (mut gh, mut h) = (f64::INFINITY, upper[0]);
-        for c in upper {
-            let v = c.alpha + c.beta * x;
-            if v < gh || (v == gh && dir * c.beta < dir * h.beta) {
-                (gh, h) = (v, *c);
+            if hi < gh || (hi == gh && dir * b.beta < dir * h.1) {
+                (gh, h) = (hi, (b.hi, b.beta));
             }
         }
         if fl <= gh {
             return Edge::At(x);
         }
-        if dir * (l.beta - h.beta) >= 0.0 {
+        if dir * (l.1 - h.1) >= 0.0 {
             return Edge::Empty; // φ > 0 here and not falling in the direction of travel
         }
         // The crossing of the two active lines: the root of φ's tangent.
-        let next = (h.alpha - l.alpha) / (l.beta - h.beta);
+        let next = (h.0 - l.0) / (l.1 - h.1);
         if next.is_nan() || dir * (next - x) <= 0.0 {
             return Edge::At(x); // no progress: φ(x) > 0 by rounding only
         }
@@ -336,16 +337,16 @@ fn edge(lower: &[Lin], upper: &[Lin], start: f64, dir: f64, cap: usize) -> Edge 
 }
 
 /// [`feasible_x`] by the direct formulation: one inequality c x ≤ d per pair of
-/// a lower and an upper bound; the tightest bound d/c on each side is found by
-/// comparing fractions crosswise (d c′ < d′ c for positive denominators), so
-/// that one division per side is left instead of one per pair.
-fn feasible_x_pairwise(lower: &[Lin], upper: &[Lin], xr: (f64, f64)) -> (f64, f64) {
+/// a lower and an upper bound (finite ones); the tightest bound d/c on each side
+/// is found by comparing fractions crosswise (d c′ < d′ c for positive
+/// denominators), so that one division per side is left instead of one per pair.
+fn feasible_x_pairwise(bands: &[Band], xr: (f64, f64)) -> (f64, f64) {
     // x ≤ up.0 / up.1 and x ≥ down.0 / down.1, denominators positive.
     let (mut up, mut down) = ((xr.1, 1.0), (xr.0, 1.0));
-    for l in lower {
-        for h in upper {
-            // l.alpha + l.beta x ≤ h.alpha + h.beta x
-            let (c, d) = (l.beta - h.beta, h.alpha - l.alpha);
+    for l in bands.iter().filter(|b| b.lo.is_finite()) {
+        for h in bands.iter().filter(|b| b.hi.is_finite()) {
+            // l.lo + l.beta x ≤ h.hi + h.beta x
+            let (c, d) = (l.beta - h.beta, h.hi - l.lo);
             if c > 0.0 {
                 if d * up.1 < up.0 * c {
                     up = (d, c);
@@ -363,9 +364,10 @@ fn feasible_x_pairwise(lower: &[Lin], upper: &[Lin], xr: (f64, f64)) -> (f64, f6
 }
 
 /// The time-optimal profile over grid `s` (N + 1 points, increasing, from 0 to 1)
-/// with `constraints` at each s_i. Fails with the grid index where no
+/// with `constraints` at each s_i (whose slots for the bounds by K_{i+1} it
+/// fills; the rows are left as they are). Fails with the grid index where no
 /// motion from rest can meet the constraints.
-pub fn topp_ra(s: &[f64], constraints: &Constraints) -> Result<Profile> {
+pub fn topp_ra(s: &[f64], constraints: &mut Constraints) -> Result<Profile> {
     let n = s.len();
     if n < 2
         || constraints.points() != n
@@ -375,13 +377,12 @@ pub fn topp_ra(s: &[f64], constraints: &Constraints) -> Result<Profile> {
     }
     // Backward pass: K_N = {0} ∩ Ω_N, then K_i from K_{i+1}.
     let mut k = vec![(0.0, 0.0); n];
-    let mut lines = Lines::new(constraints);
-    if constraints.x_max[n - 1] < 0.0 {
+    if constraints.points[n - 1].x_max < 0.0 {
         return Err(Error::invalid("grid", n - 1, "no state at rest meets the constraints at the end of the path"));
     }
     for i in (0..n - 1).rev() {
-        let (lower, upper, xr) = lines.with_next(i, s[i + 1] - s[i], k[i + 1]);
-        let xr = feasible_x(lower, upper, xr);
+        let (bands, xr) = constraints.with_next(i, s[i + 1] - s[i], k[i + 1]);
+        let xr = feasible_x(bands, xr);
         if xr.0.is_nan() || xr.1.is_nan() || xr.0 > xr.1 {
             return Err(Error::invalid(
                 "grid",
@@ -399,10 +400,13 @@ pub fn topp_ra(s: &[f64], constraints: &Constraints) -> Result<Profile> {
     let mut u = vec![0.0; n - 1];
     for i in 0..n - 1 {
         let delta = s[i + 1] - s[i];
-        let (lower, upper, _) = lines.with_next(i, delta, k[i + 1]);
+        let (bands, _) = constraints.with_next(i, delta, k[i + 1]);
         let xi = x[i];
-        let lo = lower.iter().map(|l| l.alpha + l.beta * xi).fold(f64::NEG_INFINITY, f64::max);
-        let hi = upper.iter().map(|h| h.alpha + h.beta * xi).fold(f64::INFINITY, f64::min);
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for b in bands {
+            let (l, h) = b.at(xi);
+            (lo, hi) = (lo.max(l), hi.min(h));
+        }
         let ui = if hi.is_finite() { hi.max(lo) } else { lo };
         // Rounding may leave x_{i+1} a hair outside K_{i+1}: clamp.
         let next = (xi + 2.0 * delta * ui).clamp(k[i + 1].0, k[i + 1].1).max(0.0);
@@ -427,10 +431,11 @@ pub fn topp_ra(s: &[f64], constraints: &Constraints) -> Result<Profile> {
 
 #[cfg(test)]
 mod tests {
-    use super::{feasible_x, feasible_x_pairwise, Lin};
+    use super::{feasible_x, feasible_x_pairwise, Band};
 
     /// Newton's edges agree with the pairwise scan on random sets of bounds:
-    /// feasible and empty, bounded and unbounded, with parallel and repeated lines.
+    /// feasible and empty, bounded and unbounded, with parallel and repeated
+    /// lines, one-sided bands (independent lower and upper lines) and two-sided ones.
     #[test]
     fn newton_edges_agree_with_the_pairwise_scan() {
         let mut state = 0x9e37_79b9_7f4a_7c15_u64;
@@ -443,18 +448,31 @@ mod tests {
             let (nl, nu) = (1 + case % 13, 1 + (case / 13) % 13);
             let mut line = |scale: f64| {
                 let beta = if case % 7 == 0 { (4.0 * next()).round() } else { scale * next() };
-                Lin { alpha: 10.0 * next() + scale, beta }
+                (10.0 * next() + scale, beta)
             };
-            let lower: Vec<Lin> = (0..nl).map(|_| line(-3.0)).collect();
-            let mut upper: Vec<Lin> = (0..nu).map(|_| line(3.0)).collect();
+            let mut bands: Vec<Band> = Vec::new();
+            for _ in 0..nl {
+                let (lo, beta) = line(-3.0);
+                bands.push(Band { beta, lo, hi: f64::INFINITY, tag: 0 });
+            }
+            for _ in 0..nu {
+                let (hi, beta) = line(3.0);
+                bands.push(Band { beta, lo: f64::NEG_INFINITY, hi, tag: 0 });
+            }
             if case % 11 == 0 {
-                upper.push(lower[0]); // a repeated line: the set may shrink to a point
+                // A repeated line: the set may shrink to a point.
+                bands.push(Band { beta: bands[0].beta, lo: f64::NEG_INFINITY, hi: bands[0].lo, tag: 0 });
+            }
+            if case % 4 == 0 {
+                // Two-sided bands, as the rows of accelerations and torques give.
+                let (lo, beta) = line(-2.0);
+                bands.push(Band { beta, lo, hi: lo + 8.0 * next().abs(), tag: 0 });
             }
             let xr = (
                 if case % 5 == 0 { 2.0 * next().abs() } else { 0.0 },
                 if case % 3 == 0 { f64::INFINITY } else { 20.0 * next().abs() },
             );
-            let (a, b) = (feasible_x(&lower, &upper, xr), feasible_x_pairwise(&lower, &upper, xr));
+            let (a, b) = (feasible_x(&bands, xr), feasible_x_pairwise(&bands, xr));
             let tol = |x: f64, y: f64| x == y || (x - y).abs() <= 1e-12 * (1.0 + x.abs().max(y.abs()));
             if b.0 > b.1 {
                 empty += 1;
@@ -469,5 +487,34 @@ mod tests {
             }
         }
         assert!(empty > 1000 && bounded > 1000 && unbounded > 100, "cases {empty} {bounded} {unbounded}");
+    }
+
+    /// The pairwise scan itself against a brute-force sweep of x: every x it
+    /// calls feasible has a u, and x just outside has none.
+    #[test]
+    fn the_pairwise_scan_is_the_feasible_set() {
+        let feasible = |bands: &[Band], x: f64| {
+            let (lo, hi) = bands.iter().fold((f64::NEG_INFINITY, f64::INFINITY), |(lo, hi), b| {
+                let (l, h) = b.at(x);
+                (lo.max(l), hi.min(h))
+            });
+            lo <= hi
+        };
+        for case in 0..200 {
+            let c = case as f64;
+            let bands = [
+                Band { beta: -1.0 - 0.01 * c, lo: 1.0, hi: 3.0 + 0.02 * c, tag: 0 },
+                Band { beta: 0.5, lo: -2.0 - 0.03 * c, hi: 0.5 + 0.01 * c, tag: 0 },
+                Band { beta: -0.25, lo: f64::NEG_INFINITY, hi: 2.0 - 0.005 * c, tag: 0 },
+            ];
+            let (lo, hi) = feasible_x_pairwise(&bands, (0.0, 100.0));
+            assert!(lo <= hi, "case {case}: empty");
+            let w = 1e-9 * (hi - lo);
+            for x in [lo + w, 0.5 * (lo + hi), hi - w] {
+                assert!(feasible(&bands, x), "case {case}: x = {x} in [{lo}, {hi}] infeasible");
+            }
+            assert!(hi >= 100.0 || !feasible(&bands, hi + 1e-6), "case {case}: beyond {hi} still feasible");
+            assert!(lo <= 0.0 || !feasible(&bands, lo - 1e-6), "case {case}: below {lo} still feasible");
+        }
     }
 }
