@@ -2,38 +2,59 @@
 criterion bench "retime (TOPP-RA, 1000-interval grid, ...)": the report's lift path
 (natural cubic spline at chord-length knots), speed, acceleration and torque limits,
 1000 grid intervals, seidel solver; torques from m16ib's rnea (as toppra's inverse
-dynamics callback). Prints the best of R runs of m16ib.retime and of toppra, and the ratio.
+dynamics callback). Prints the best and the median of R alternating runs of
+m16ib.retime and of toppra, after W warm-up calls of each, and the ratios.
 
-    .venv/bin/python scripts/bench-toppra.py [--runs R]    (after scripts/test-python.sh)
+    .venv/bin/python scripts/bench-toppra.py [--runs R] [--warmup W]    (after scripts/test-python.sh)
 """
 
 import argparse
+import os
 import pathlib
 import sys
 import time
 
-import numpy as np
+# One core each, as the issue's figure is stated: OpenBLAS's worker threads (numpy's,
+# which toppra calls) otherwise spin on the second vCPU after each call, and on this
+# two-vCPU machine they took time from whichever call ran next.
+for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(var, "1")
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
 import m16ib  # noqa: E402
 import test_retime as T  # noqa: E402
 
 ap = argparse.ArgumentParser()
-ap.add_argument("--runs", type=int, default=5)
-runs = ap.parse_args().runs
+ap.add_argument("--runs", type=int, default=15)
+ap.add_argument("--warmup", type=int, default=3)
+args = ap.parse_args()
 robot, plan = m16ib.Robot(), m16ib.lift()
 q = np.asarray(plan.q)
+ours_f = lambda: m16ib.retime(plan, limits=T.LIMITS, grid=1000)  # noqa: E731
+ref_f = lambda: T.toppra_duration(robot, q, T.LIMITS, 1000)  # noqa: E731
 
 
-def best(f):
-    out = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        f()
-        out.append(time.perf_counter() - t0)
-    return min(out)
+def timed(f):
+    t0 = time.perf_counter()
+    f()
+    return time.perf_counter() - t0
 
 
-ours = best(lambda: m16ib.retime(plan, limits=T.LIMITS, grid=1000))
-ref = best(lambda: T.toppra_duration(robot, q, T.LIMITS, 1000))
-print(f"m16ib.retime {ours * 1e3:.3f} ms, toppra {ref * 1e3:.3f} ms: {ref / ours:.1f}x")
+# A process's first calls pay for page faults and cold caches (m16ib's first call here
+# took about twice its later ones), so each side is warmed up first, as criterion does;
+# then the runs alternate, so that both see the same state of the shared machine.
+for _ in range(args.warmup):
+    ours_f()
+    ref_f()
+ours, ref = [], []
+for _ in range(args.runs):
+    ours.append(timed(ours_f))
+    ref.append(timed(ref_f))
+o, r = min(ours), min(ref)
+print(
+    f"best of {args.runs} (after {args.warmup} warm-up calls each, alternating): "
+    f"m16ib.retime {o * 1e3:.3f} ms, toppra {r * 1e3:.3f} ms: {r / o:.1f}x; "
+    f"medians {np.median(ours) * 1e3:.3f} ms and {np.median(ref) * 1e3:.3f} ms: {np.median(ref) / np.median(ours):.1f}x"
+)

@@ -37,7 +37,7 @@ pub fn rnea_batch(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [
     let n = states(q, &[("qd", qd.len(), NJ), ("qdd", qdd.len(), NJ), ("tau", tau.len(), NJ)])?;
     split(n, threads, tau, NJ, |k, tau| {
         let r = k.start * NJ..k.end * NJ;
-        serial(robot, &q[r.clone()], &qd[r.clone()], &qdd[r], tau)
+        serial::<false>(robot, &q[r.clone()], &qd[r.clone()], &qdd[r], tau)
     });
     Ok(())
 }
@@ -148,8 +148,18 @@ pub fn simd_lanes() -> usize {
     4
 }
 
-fn serial(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
-    let done = blocks(robot, q, qd, qdd, tau);
+/// τ of states at rest, θ̇ = 0 (rows of the N×6 `q` and `qdd`): M(θ)θ̈ + g(θ),
+/// the recursion without its terms in ω (which vanish there), as TOPP-RA's
+/// coefficients need it ([`crate::retime`]). The values of [`rnea_batch`] with
+/// θ̇ = 0, up to the sign of a zero.
+pub(crate) fn rnea_rows_at_rest(robot: &Robot, q: &[f64], qdd: &[f64], tau: &mut [f64]) {
+    serial::<true>(robot, q, qdd, qdd, tau)
+}
+
+/// The states in order, whole SIMD blocks then one by one; with `AT_REST`, θ̇ = 0
+/// and `qd` is not read.
+fn serial<const AT_REST: bool>(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+    let done = blocks::<AT_REST>(robot, q, qd, qdd, tau);
     let a = robot.armature();
     if a != [0.0; NJ] {
         // The rotor inertias' share, added as Robot::rnea adds it.
@@ -160,7 +170,8 @@ fn serial(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
         }
     }
     for k in done..q.len() / NJ {
-        let t = robot.rnea(&row(q, k), &row(qd, k), &row(qdd, k));
+        let qd_k = if AT_REST { Vector6::zeros() } else { row(qd, k) };
+        let t = robot.rnea(&row(q, k), &qd_k, &row(qdd, k));
         tau[k * NJ..(k + 1) * NJ].copy_from_slice(t.as_slice());
     }
 }
@@ -168,40 +179,52 @@ fn serial(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
 /// The states of whole SIMD blocks, [`simd_lanes`] at a time, with fused
 /// multiply–adds exactly when [`Robot::rnea`] uses them ([`fused`]); returns
 /// how many states it did.
-fn blocks(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
+fn blocks<const AT_REST: bool>(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
     #[cfg(target_arch = "x86_64")]
     if fused() {
         return if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the processor has AVX-512F, AVX2 and FMA, checked just above.
-            unsafe { blocks_avx512(robot, q, qd, qdd, tau) }
+            unsafe { blocks_avx512::<AT_REST>(robot, q, qd, qdd, tau) }
         } else {
             // SAFETY: the processor has AVX2 and FMA (`fused`).
-            unsafe { blocks_avx2(robot, q, qd, qdd, tau) }
+            unsafe { blocks_avx2::<AT_REST>(robot, q, qd, qdd, tau) }
         };
     }
-    blocks_simd::<4, false>(robot, q, qd, qdd, tau)
+    blocks_simd::<4, false, AT_REST>(robot, q, qd, qdd, tau)
 }
 
 /// # Safety
 /// The processor must have AVX-512F, AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn blocks_avx512(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
-    blocks_simd::<8, true>(robot, q, qd, qdd, tau)
+unsafe fn blocks_avx512<const AT_REST: bool>(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) -> usize {
+    blocks_simd::<8, true, AT_REST>(robot, q, qd, qdd, tau)
 }
 
 /// # Safety
 /// The processor must have AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn blocks_avx2(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
-    blocks_simd::<4, true>(robot, q, qd, qdd, tau)
+unsafe fn blocks_avx2<const AT_REST: bool>(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) -> usize {
+    blocks_simd::<4, true, AT_REST>(robot, q, qd, qdd, tau)
 }
 
 /// The first whole blocks of `N` states, a block at a time: transposed into
 /// structure-of-arrays form, run through the recursion side by side, and back.
 #[inline(always)]
-fn blocks_simd<const N: usize, const F: bool>(
+fn blocks_simd<const N: usize, const F: bool, const AT_REST: bool>(
     robot: &Robot,
     q: &[f64],
     qd: &[f64],
@@ -217,7 +240,8 @@ fn blocks_simd<const N: usize, const F: bool>(
         .zip(q.chunks_exact(NJ * N))
         .zip(qd.chunks_exact(NJ * N).zip(qdd.chunks_exact(NJ * N)))
     {
-        let t = crate::rnea_fast::rnea_generic(&robot.bodies, &soa(x), &soa(xd), &soa(xdd));
+        let xd = if AT_REST { [Lanes([0.0; N]); NJ] } else { soa(xd) };
+        let t = crate::rnea_fast::rnea_generic_with::<AT_REST, _>(&robot.bodies, &soa(x), &xd, &soa(xdd));
         for (j, tj) in t.iter().enumerate() {
             for l in 0..N {
                 out[l * NJ + j] = tj.0[l];
@@ -225,4 +249,39 @@ fn blocks_simd<const N: usize, const F: bool>(
         }
     }
     blocks * N
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{rnea_batch, rnea_rows_at_rest};
+    use crate::consts::NJ;
+    use crate::Robot;
+
+    /// The recursion at rest equals the full one with θ̇ = 0 (== treats ±0 alike), on
+    /// whole SIMD blocks and the states after them, for the M-16iB's code and a general
+    /// chain's, with rotor inertias; and it is no copy of the full one: with θ̇ ≠ 0 the two differ.
+    #[test]
+    fn the_recursion_at_rest_equals_the_full_one_with_zero_rates() {
+        let m16ib = Robot::m16ib(2.0).with_armature([1.0, 2.0, 0.5, 0.1, 0.1, 0.05]).unwrap();
+        let general = Robot::from_urdf_str(
+            &crate::urdf_export::to_urdf_string(&Robot::m16ib(3.0)),
+            None,
+            None,
+            crate::inertia::Payload::point(0.0).unwrap(),
+        )
+        .unwrap();
+        for robot in [m16ib, general] {
+            let n = 37; // four blocks of 8 and five states after them
+            let x = |k: usize, scale: f64| ((k * 7919 % 1000) as f64 * 1e-3 - 0.5) * scale;
+            let q: Vec<f64> = (0..NJ * n).map(|k| x(k, 4.0)).collect();
+            let qdd: Vec<f64> = (0..NJ * n).map(|k| x(k + 3, 10.0)).collect();
+            let (mut rest, mut full) = (vec![0.0; NJ * n], vec![0.0; NJ * n]);
+            rnea_rows_at_rest(&robot, &q, &qdd, &mut rest);
+            rnea_batch(&robot, &q, &vec![0.0; NJ * n], &qdd, &mut full, 1).unwrap();
+            assert_eq!(rest, full);
+            let qd: Vec<f64> = (0..NJ * n).map(|k| x(k + 5, 2.0)).collect();
+            rnea_batch(&robot, &q, &qd, &qdd, &mut full, 1).unwrap();
+            assert!(rest.iter().zip(&full).any(|(a, b)| (a - b).abs() > 1e-3));
+        }
+    }
 }

@@ -240,40 +240,51 @@ struct Point {
 }
 
 /// c = RNEA(q, 0, 0), a = RNEA(q, 0, q′) − c, b = RNEA(q, q′, q″) − c at every
-/// grid point s of `path` (q, q′, q″ = `path(s)`), into `out`: the three
-/// recursions of each point are three rows of one [`batch::rnea_batch`]
-/// (several states per SIMD instruction), the rotors' share (armature)
-/// included as [`Robot::rnea`] adds it. `buf` holds the batch's rows.
+/// grid point s of `path` (q, q′, q″ = `path(s)`), into `out`: the recursions
+/// run as rows of batches (several states per SIMD instruction), the two at
+/// rest (c and a + c) by the recursion without its terms in ω
+/// ([`batch::rnea_rows_at_rest`]), b + c by [`batch::rnea_batch`]; the rotors'
+/// share (armature) included as [`Robot::rnea`] adds it. `buf` holds the rows.
 fn coefficients(robot: &Robot, path: &PathFn, s: &[f64], buf: &mut Batch, out: &mut Vec<Point>) -> Result<()> {
-    let rows = 3 * s.len() * NJ;
-    let Batch { q, qd, qdd, tau } = buf;
+    let n = s.len() * NJ;
+    let Batch { q_rest, qdd_rest, tau_rest, q, qd, qdd, tau } = buf;
+    for (v, len) in [(&mut *q_rest, 2 * n), (&mut *qdd_rest, 2 * n), (&mut *tau_rest, 2 * n)] {
+        v.clear();
+        v.resize(len, 0.0);
+    }
     for v in [&mut *q, &mut *qd, &mut *qdd, &mut *tau] {
         v.clear();
-        v.resize(rows, 0.0);
+        v.resize(n, 0.0);
     }
     out.clear();
     for (i, &si) in s.iter().enumerate() {
         let (x, d1, d2) = path(si);
-        let row = |k: usize| 3 * NJ * i + NJ * k..3 * NJ * i + NJ * (k + 1);
-        for k in 0..3 {
-            q[row(k)].copy_from_slice(x.as_slice());
-        }
-        qd[row(2)].copy_from_slice(d1.as_slice());
-        qdd[row(1)].copy_from_slice(d1.as_slice());
-        qdd[row(2)].copy_from_slice(d2.as_slice());
+        let row = |k: usize| NJ * k..NJ * (k + 1);
+        // At rest: row 2i is (q, 0, 0), row 2i + 1 is (q, 0, q′).
+        q_rest[row(2 * i)].copy_from_slice(x.as_slice());
+        q_rest[row(2 * i + 1)].copy_from_slice(x.as_slice());
+        qdd_rest[row(2 * i + 1)].copy_from_slice(d1.as_slice());
+        q[row(i)].copy_from_slice(x.as_slice());
+        qd[row(i)].copy_from_slice(d1.as_slice());
+        qdd[row(i)].copy_from_slice(d2.as_slice());
         out.push(Point { d1, d2, tau: [Vector6::zeros(); 3] });
     }
+    batch::rnea_rows_at_rest(robot, q_rest, qdd_rest, tau_rest);
     batch::rnea_batch(robot, q, qd, qdd, tau, 1)?;
-    for (p, t) in out.iter_mut().zip(tau.chunks_exact(3 * NJ)) {
-        let c = Vector6::from_column_slice(&t[..NJ]);
-        p.tau = [c, Vector6::from_column_slice(&t[NJ..2 * NJ]) - c, Vector6::from_column_slice(&t[2 * NJ..]) - c];
+    for ((p, rest), moving) in out.iter_mut().zip(tau_rest.chunks_exact(2 * NJ)).zip(tau.chunks_exact(NJ)) {
+        let c = Vector6::from_column_slice(&rest[..NJ]);
+        p.tau = [c, Vector6::from_column_slice(&rest[NJ..]) - c, Vector6::from_column_slice(moving) - c];
     }
     Ok(())
 }
 
-/// The rows of [`coefficients`]' batch, kept from block to block.
+/// The rows of [`coefficients`]' batches, kept from block to block: two states
+/// at rest and one moving per grid point.
 #[derive(Default)]
 struct Batch {
+    q_rest: Vec<f64>,
+    qdd_rest: Vec<f64>,
+    tau_rest: Vec<f64>,
     q: Vec<f64>,
     qd: Vec<f64>,
     qdd: Vec<f64>,

@@ -372,12 +372,24 @@ unsafe fn rnea_fma(c: &ChainBodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &V
 /// τ for one state (`T = f64`) or several side by side (`T = Lanes<N>`).
 #[inline(always)]
 pub fn rnea_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
+    rnea_generic_with::<false, T>(c, q, qd, qdd)
+}
+
+/// [`rnea_generic`], with `AT_REST` for states at rest (θ̇ = 0, `qd` unread): the
+/// terms in ω left out, which then vanish (the same values, up to the sign of a zero).
+#[inline(always)]
+pub fn rnea_generic_with<const AT_REST: bool, T: Real>(
+    c: &ChainBodies,
+    q: &[T; NJ],
+    qd: &[T; NJ],
+    qdd: &[T; NJ],
+) -> [T; NJ] {
     const S: [Code; 5] = RNEA_STRUCTURE;
     if is_specialised(c) {
         // The M-16iB's links 1–5, link 6 with any payload.
-        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, T>(c, q, qd, qdd)
+        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, AT_REST, T>(c, q, qd, qdd)
     } else {
-        rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, T>(c, q, qd, qdd)
+        rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, AT_REST, T>(c, q, qd, qdd)
     }
 }
 
@@ -389,6 +401,7 @@ fn rnea_with<
     const T4: Code,
     const T5: Code,
     const T6: Code,
+    const AT_REST: bool,
     T: Real,
 >(
     c: &ChainBodies,
@@ -400,20 +413,20 @@ fn rnea_with<
     let sc: [(T, T); NJ] = std::array::from_fn(|i| (sin[i], cos[i]));
     let b = &c.bodies;
     let o0 = Out::base(V3::splat(&c.a_base));
-    let o1 = o0.next::<T1, true>(&b[0], sc[0], qd[0], qdd[0]);
-    let o2 = o1.next::<T2, false>(&b[1], sc[1], qd[1], qdd[1]);
-    let o3 = o2.next::<T3, false>(&b[2], sc[2], qd[2], qdd[2]);
-    let o4 = o3.next::<T4, false>(&b[3], sc[3], qd[3], qdd[3]);
-    let o5 = o4.next::<T5, false>(&b[4], sc[4], qd[4], qdd[4]);
-    let o6 = o5.next::<T6, false>(&b[5], sc[5], qd[5], qdd[5]);
+    let o1 = o0.next::<T1, true, AT_REST>(&b[0], sc[0], qd[0], qdd[0]);
+    let o2 = o1.next::<T2, false, AT_REST>(&b[1], sc[1], qd[1], qdd[1]);
+    let o3 = o2.next::<T3, false, AT_REST>(&b[2], sc[2], qd[2], qdd[2]);
+    let o4 = o3.next::<T4, false, AT_REST>(&b[3], sc[3], qd[3], qdd[3]);
+    let o5 = o4.next::<T5, false, AT_REST>(&b[4], sc[4], qd[4], qdd[4]);
+    let o6 = o5.next::<T6, false, AT_REST>(&b[5], sc[5], qd[5], qdd[5]);
     let mut tau = [T::splat(0.0); NJ];
     let z = V3::zero();
-    let (f, n) = o6.inward::<T6, true>(&b[5], sc[5], z, z, &mut tau[5]);
-    let (f, n) = o5.inward::<T5, false>(&b[4], sc[4], f, n, &mut tau[4]);
-    let (f, n) = o4.inward::<T4, false>(&b[3], sc[3], f, n, &mut tau[3]);
-    let (f, n) = o3.inward::<T3, false>(&b[2], sc[2], f, n, &mut tau[2]);
-    let (f, n) = o2.inward::<T2, false>(&b[1], sc[1], f, n, &mut tau[1]);
-    o1.inward::<T1, false>(&b[0], sc[0], f, n, &mut tau[0]);
+    let (f, n) = o6.inward::<T6, true, AT_REST>(&b[5], sc[5], z, z, &mut tau[5]);
+    let (f, n) = o5.inward::<T5, false, AT_REST>(&b[4], sc[4], f, n, &mut tau[4]);
+    let (f, n) = o4.inward::<T4, false, AT_REST>(&b[3], sc[3], f, n, &mut tau[3]);
+    let (f, n) = o3.inward::<T3, false, AT_REST>(&b[2], sc[2], f, n, &mut tau[2]);
+    let (f, n) = o2.inward::<T2, false, AT_REST>(&b[1], sc[1], f, n, &mut tau[1]);
+    o1.inward::<T1, false, AT_REST>(&b[0], sc[0], f, n, &mut tau[0]);
     tau
 }
 
@@ -435,12 +448,16 @@ impl<T: Real> Out<T> {
 
     /// The next body's state: eqs. (3)–(4) and the origin acceleration.
     /// `FIRST`: the parent is the base, ω_0 = ω̇_0 = 0, so ω_1 = Rx(α_1)ᵀ θ̇_1 z
-    /// (Rz leaves z alone) and likewise ω̇_1.
+    /// (Rz leaves z alone) and likewise ω̇_1. `AT_REST`: θ̇ = 0 all along, so ω = 0.
     #[inline(always)]
-    fn next<const C: Code, const FIRST: bool>(&self, b: &Body, sc: (T, T), qd: T, qdd: T) -> Self {
+    fn next<const C: Code, const FIRST: bool, const AT_REST: bool>(&self, b: &Body, sc: (T, T), qd: T, qdd: T) -> Self {
         let (w, wd) = if FIRST {
             let o = T::splat(0.0);
-            (rx_t::<C, T>(b.twist, V3::new(o, o, qd)), rx_t::<C, T>(b.twist, V3::new(o, o, qdd)))
+            let w = if AT_REST { V3::zero() } else { rx_t::<C, T>(b.twist, V3::new(o, o, qd)) };
+            (w, rx_t::<C, T>(b.twist, V3::new(o, o, qdd)))
+        } else if AT_REST {
+            let wd_p = self.wd;
+            (V3::zero(), q_t::<C, T>(sc, b.twist, V3::new(wd_p.x, wd_p.y, wd_p.z + qdd)))
         } else {
             let (w_p, wd_p) = (self.w, self.wd);
             let u = V3::new(w_p.x, w_p.y, w_p.z + qd);
@@ -451,7 +468,11 @@ impl<T: Real> Out<T> {
         let mut a_next = a;
         if r_mask(C) != 0 {
             let r = V3::splat(&b.r);
-            a_next += cross_m(r_mask(C), wd, r) + w.cross(cross_m(r_mask(C), w, r));
+            a_next += if AT_REST {
+                cross_m(r_mask(C), wd, r)
+            } else {
+                cross_m(r_mask(C), wd, r) + w.cross(cross_m(r_mask(C), w, r))
+            };
         }
         Out { w, wd, a, a_next }
     }
@@ -460,7 +481,7 @@ impl<T: Real> Out<T> {
     /// (F_{i+1}, σ_{i+1} in this body's frame); returns them in the parent's frame.
     /// `LAST`: the body has no child (F_{i+1} = σ_{i+1} = 0).
     #[inline(always)]
-    fn inward<const C: Code, const LAST: bool>(
+    fn inward<const C: Code, const LAST: bool, const AT_REST: bool>(
         &self,
         b: &Body,
         sc: (T, T),
@@ -470,14 +491,19 @@ impl<T: Real> Out<T> {
     ) -> (V3<T>, V3<T>) {
         let (w, wd, a) = (self.w, self.wd, self.a);
         let mut f = a.scale(T::splat(b.mass));
-        let mut n = i_o_mul::<C, T>(b, wd) + w.cross(i_o_mul::<C, T>(b, w));
+        let mut n =
+            if AT_REST { i_o_mul::<C, T>(b, wd) } else { i_o_mul::<C, T>(b, wd) + w.cross(i_o_mul::<C, T>(b, w)) };
         if !LAST {
             f += f_c;
             n += n_c;
         }
         if m_rho_mask(C) != 0 {
             let m_rho = V3::splat(&b.m_rho);
-            f += cross_m(m_rho_mask(C), wd, m_rho) + w.cross(cross_m(m_rho_mask(C), w, m_rho));
+            f += if AT_REST {
+                cross_m(m_rho_mask(C), wd, m_rho)
+            } else {
+                cross_m(m_rho_mask(C), wd, m_rho) + w.cross(cross_m(m_rho_mask(C), w, m_rho))
+            };
             n -= cross_m(m_rho_mask(C), a, m_rho); // mρ × a
         }
         if r_mask(C) != 0 && !LAST {
