@@ -2,8 +2,8 @@
 criterion bench "retime (TOPP-RA, 1000-interval grid, ...)": the report's lift path
 (natural cubic spline at chord-length knots), speed, acceleration and torque limits,
 1000 grid intervals, seidel solver; torques from m16ib's rnea (as toppra's inverse
-dynamics callback). Prints the best and the median of R alternating runs of
-m16ib.retime and of toppra, after W warm-up calls of each, and the ratios.
+dynamics callback). After W warm-up calls of each, prints the best and the median
+of R runs of m16ib.retime and of toppra, back to back and alternating, and the ratios.
 
     .venv/bin/python scripts/bench-toppra.py [--runs R] [--warmup W]    (after scripts/test-python.sh)
 """
@@ -43,18 +43,29 @@ def timed(f):
 
 
 # A process's first calls pay for page faults and cold caches (m16ib's first call here
-# took about twice its later ones), so each side is warmed up first, as criterion does;
-# then the runs alternate, so that both see the same state of the shared machine.
+# took about twice its later ones), so each side is warmed up first, as criterion does.
+# Then two ways: back to back (R calls of one, then R of the other, each call after its
+# own: what criterion measures), and alternating (each call after one of the other's,
+# whose Python and numpy leave the caches and branch predictors cold for the next).
 for _ in range(args.warmup):
     ours_f()
     ref_f()
+
+
+def report(how, ours, ref):
+    o, r = min(ours), min(ref)
+    mo, mr = np.median(ours), np.median(ref)
+    print(
+        f"{how}, best of {args.runs}: m16ib.retime {o * 1e3:.3f} ms, toppra {r * 1e3:.3f} ms: {r / o:.1f}x; "
+        f"medians {mo * 1e3:.3f} ms and {mr * 1e3:.3f} ms: {mr / mo:.1f}x"
+    )
+
+
+ours = [timed(ours_f) for _ in range(args.runs)]
+ref = [timed(ref_f) for _ in range(args.runs)]
+report("back to back", ours, ref)
 ours, ref = [], []
 for _ in range(args.runs):
     ours.append(timed(ours_f))
     ref.append(timed(ref_f))
-o, r = min(ours), min(ref)
-print(
-    f"best of {args.runs} (after {args.warmup} warm-up calls each, alternating): "
-    f"m16ib.retime {o * 1e3:.3f} ms, toppra {r * 1e3:.3f} ms: {r / o:.1f}x; "
-    f"medians {np.median(ours) * 1e3:.3f} ms and {np.median(ref) * 1e3:.3f} ms: {np.median(ref) / np.median(ours):.1f}x"
-)
+report("alternating", ours, ref)

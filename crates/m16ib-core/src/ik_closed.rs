@@ -411,7 +411,10 @@ fn solve_with(robot: &Robot, target: &Pose, q_ref: Option<&Vector6<f64>>) -> Res
 #[inline(always)]
 fn finish(robot: &Robot, g: &OpwGeometry, q: [f64; NJ], arm: &Arm, singular: Option<Singularity>) -> ClosedSolution {
     let (lo, hi) = (robot.q_min(), robot.q_max());
-    let mut q = q.map(wrap);
+    let mut q = q;
+    for x in &mut q {
+        *x = wrap(*x); // a loop, not `map`: `map` on an array was not inlined here
+    }
     let mut out_of_range = None;
     for i in 0..NJ {
         if !(lo[i] <= q[i] && q[i] <= hi[i]) {

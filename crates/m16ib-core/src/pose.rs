@@ -16,6 +16,7 @@ pub fn pose(q: Matrix3<f64>, p: Vector3<f64>) -> Pose {
 
 /// True when every entry is finite and the rotation is orthonormal with
 /// determinant +1 (to 1e-9).
+#[inline]
 pub fn is_proper(p: &Pose) -> bool {
     let q = p.rotation.matrix();
     let finite = q.iter().chain(p.translation.vector.iter()).all(|x| x.is_finite());
@@ -23,6 +24,7 @@ pub fn is_proper(p: &Pose) -> bool {
 }
 
 /// Checks that `target` is finite and its rotation orthonormal with det +1.
+#[inline]
 pub fn check_pose(target: &Pose) -> Result<()> {
     if !is_proper(target) {
         return Err(Error::invalid(
