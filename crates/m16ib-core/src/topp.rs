@@ -79,7 +79,7 @@ struct Point {
 }
 
 /// The constraints at every grid point, point after point, each row kept as
-/// the [`Band`] it puts on u (rows without u as a range of x), in one array.
+/// the band lo + βx ≤ u ≤ hi + βx it puts on u (rows without u as a range of x), in one array.
 /// Each point's bands are followed by one slot for the band x + 2Δ_i u ∈
 /// K_{i+1} (lo = k̲_{i+1}/2Δ_i, hi = k̄_{i+1}/2Δ_i, β = −1/2Δ_i), which the
 /// backward pass of [`topp_ra`] writes and the forward pass reads. Built by
