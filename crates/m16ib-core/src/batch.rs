@@ -255,7 +255,10 @@ fn blocks_simd<const N: usize, const F: bool, const AT_REST: bool>(
 mod tests {
     use super::{rnea_batch, rnea_rows_at_rest};
     use crate::consts::NJ;
-    use crate::Robot;
+    use crate::inertia::Payload;
+    use crate::pose::Pose;
+    use crate::robot::Robot;
+    use nalgebra::{Rotation3, Translation3};
 
     /// The recursion at rest equals the full one with θ̇ = 0 (== treats ±0 alike), on
     /// whole SIMD blocks and the states after them, for the M-16iB's code and a general
@@ -263,13 +266,24 @@ mod tests {
     #[test]
     fn the_recursion_at_rest_equals_the_full_one_with_zero_rates() {
         let m16ib = Robot::m16ib(2.0).with_armature([1.0, 2.0, 0.5, 0.1, 0.1, 0.05]).unwrap();
-        let general = Robot::from_urdf_str(
-            &crate::urdf_export::to_urdf_string(&Robot::m16ib(3.0)),
-            None,
-            None,
-            crate::inertia::Payload::point(0.0).unwrap(),
+        let placements: [Pose; NJ] = std::array::from_fn(|i| {
+            let k = i as f64;
+            Pose::from_parts(
+                Translation3::new(0.1 + 0.05 * k, 0.03 * k - 0.05, 0.2 - 0.02 * k),
+                Rotation3::from_euler_angles(0.5 - 0.2 * k, 0.3 * k - 0.6, 0.1 + 0.4 * k),
+            )
+        });
+        let links = std::array::from_fn(|i| m16ib.members()[i]);
+        let general = Robot::from_chain(
+            Pose::identity(),
+            placements,
+            m16ib.limits(),
+            links,
+            Payload::point(3.0).unwrap(),
+            m16ib.gravity(),
         )
         .unwrap();
+        assert!(!general.rnea_is_specialised() && m16ib.rnea_is_specialised());
         for robot in [m16ib, general] {
             let n = 37; // four blocks of 8 and five states after them
             let x = |k: usize, scale: f64| ((k * 7919 % 1000) as f64 * 1e-3 - 0.5) * scale;
