@@ -490,7 +490,21 @@ pub fn retime(
     spec: &RetimeSpec,
 ) -> Result<Retimed> {
     let spline = JointSpline::new(&input.q)?;
-    retime_path(robot, &|s| spline.eval(s), limits, drives, spec)
+    // The grid and the resampling visit s in increasing order: each evaluation starts
+    // its search from the previous one's interval.
+    let near = std::cell::Cell::new(0);
+    retime_path(
+        robot,
+        &|s| {
+            let mut k = near.get();
+            let out = spline.eval_near(s, &mut k);
+            near.set(k);
+            out
+        },
+        limits,
+        drives,
+        spec,
+    )
 }
 
 /// [`retime_path`] along the lift's exact line (`lift --profile optimal`): the

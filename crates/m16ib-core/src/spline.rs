@@ -89,20 +89,48 @@ impl JointSpline {
         self.eval_in(k, s)
     }
 
+    /// [`JointSpline::eval`] for points visited in order: `k` is a guess of the
+    /// interval of `s` (any index), walked from there to the one `eval` finds and
+    /// left there for the next point. Points in increasing order, as a grid or a
+    /// resampling visits them, cost a step or none instead of a binary search.
+    pub fn eval_near(&self, s: f64, k: &mut usize) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
+        let last = self.s.len() - 2;
+        let s = s.clamp(0.0, 1.0);
+        let mut i = (*k).min(last);
+        if s >= self.s[i] {
+            while i < last && self.s[i + 1] <= s {
+                i += 1;
+            }
+        } else {
+            // Below s_i, or NaN (which, as in `eval`, gives the first interval).
+            while i > 0 && !(self.s[i] <= s) {
+                i -= 1;
+            }
+        }
+        *k = i;
+        self.eval_in(i, s)
+    }
+
     /// q(s), q′(s), q″(s) by the cubic of interval k, [s_k, s_{k+1}].
     #[inline]
     fn eval_in(&self, k: usize, s: f64) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
-        let (h, a, b) = self.weights(k, s);
+        let w = self.weights(k, s);
+        let (h, a, b) = w;
         let (q0, q1, m0, m1) = (&self.q[k], &self.q[k + 1], &self.m[k], &self.m[k + 1]);
         let q = q0 * a + q1 * b + (m0 * (a * a * a - a) + m1 * (b * b * b - b)) * (h * h / 6.0);
         let d2 = m0 * a + m1 * b;
-        (q, self.d1_in(k, s), d2)
+        (q, self.d1_with(k, w), d2)
     }
 
     /// q′(s) alone, by the cubic of interval k.
     #[inline]
     fn d1_in(&self, k: usize, s: f64) -> Vector6<f64> {
-        let (h, a, b) = self.weights(k, s);
+        self.d1_with(k, self.weights(k, s))
+    }
+
+    /// q′ by the cubic of interval k from its [`JointSpline::weights`] at s.
+    #[inline(always)]
+    fn d1_with(&self, k: usize, (h, a, b): (f64, f64, f64)) -> Vector6<f64> {
         let (q0, q1, m0, m1) = (&self.q[k], &self.q[k + 1], &self.m[k], &self.m[k + 1]);
         (q1 - q0) * (1.0 / h) + (m1 * (3.0 * b * b - 1.0) - m0 * (3.0 * a * a - 1.0)) * (h / 6.0)
     }
@@ -141,4 +169,48 @@ fn natural_second_derivatives(s: &[f64], q: &[Vector6<f64>]) -> Vec<Vector6<f64>
         m[k] = d_prime[k] - m[k + 1] * c_prime[k];
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::JointSpline;
+    use nalgebra::Vector6;
+
+    /// The walk from a guess finds the interval the binary search finds, so that both
+    /// give the same bits: from every guess, at the knots themselves, between them,
+    /// outside [0, 1] and at NaN, and along increasing and decreasing sequences.
+    #[test]
+    fn eval_near_gives_the_bits_of_eval_from_any_guess() {
+        // Uneven knots (chord lengths of growing steps).
+        let q: Vec<Vector6<f64>> = (0..40)
+            .map(|k| {
+                let t = (k as f64).powf(1.7) * 0.01;
+                Vector6::new(t, t.sin(), 0.3 * t * t, -t, t.cos(), 0.1 * t)
+            })
+            .collect();
+        let spline = JointSpline::new(&q).unwrap();
+        let n = spline.s.len();
+        let mut probes: Vec<f64> = spline.s.clone();
+        probes.extend(spline.s.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+        probes.extend([-1.0, 0.0, 1.0, 2.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e-300]);
+        let same = |a: Vector6<f64>, b: Vector6<f64>| a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits());
+        for &s in &probes {
+            let (q0, d0, dd0) = spline.eval(s);
+            for guess in [0, 1, n / 2, n - 2, n - 1, n + 5] {
+                let mut k = guess;
+                let (q1, d1, dd1) = spline.eval_near(s, &mut k);
+                assert!(same(q0, q1) && same(d0, d1) && same(dd0, dd1), "s = {s}, guess {guess}");
+                assert!(k <= n - 2, "s = {s}: interval {k}");
+            }
+        }
+        let mut sorted: Vec<f64> = (0..=997).map(|i| i as f64 / 997.0).collect();
+        for _ in 0..2 {
+            let mut k = 0;
+            for &s in &sorted {
+                let (a, b) = (spline.eval(s), spline.eval_near(s, &mut k));
+                assert!(same(a.0, b.0) && same(a.1, b.1) && same(a.2, b.2), "s = {s} in sequence");
+            }
+            sorted.reverse();
+        }
+    }
 }
