@@ -96,16 +96,13 @@ impl JointSpline {
     pub fn eval_near(&self, s: f64, k: &mut usize) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
         let last = self.s.len() - 2;
         let s = s.clamp(0.0, 1.0);
-        let mut i = (*k).min(last);
-        if s >= self.s[i] {
-            while i < last && self.s[i + 1] <= s {
-                i += 1;
-            }
-        } else {
-            // Below s_i, or NaN (which, as in `eval`, gives the first interval).
-            while i > 0 && !(self.s[i] <= s) {
-                i -= 1;
-            }
+        // NaN gives the first interval, as in `eval`.
+        let mut i = if s.is_nan() { 0 } else { (*k).min(last) };
+        while i < last && self.s[i + 1] <= s {
+            i += 1;
+        }
+        while i > 0 && self.s[i] > s {
+            i -= 1;
         }
         *k = i;
         self.eval_in(i, s)
