@@ -333,10 +333,12 @@ impl Constraints {
             return;
         }
         p.bands += 1;
-        // (lo − b x)/a and (hi − b x)/a; which is the lower bound depends on the sign of a.
-        let (l, h) = if r.a > 0.0 { (r.lo, r.hi) } else { (r.hi, r.lo) };
+        // (lo − b x)/a and (hi − b x)/a; which is the lower bound depends on the sign of a,
+        // found by comparing them (the sign of a is as likely one way as the other: no branch).
         let inv = 1.0 / r.a;
-        self.set(i, k, (-r.b * inv, l * inv, h * inv));
+        let (p, q) = (r.lo * inv, r.hi * inv);
+        let (l, h) = if r.lo <= r.hi { (p.min(q), p.max(q)) } else { (p.max(q), p.min(q)) }; // lo > hi: empty
+        self.set(i, k, (-r.b * inv, l, h));
         self.tags[i * w + k] = r.tag;
     }
 
@@ -393,13 +395,11 @@ impl Constraints {
         if p.x_range.1.is_finite() && p.x_range.1 > 0.0 {
             consider(p.x_range.1 - x, p.x_range.1, p.x_range_tag);
         }
-        let bands = self.bands(i);
-        for r in 0..p.rows {
-            let (beta, lo, hi) = bands.get(r);
-            if lo.is_finite() || hi.is_finite() {
-                let v = beta * x;
-                consider((hi + v - u).min(u - (lo + v)), (hi - lo).max(1e-300), self.tags[i * self.width + r]);
-            }
+        // (Free bands, slack and width infinite, never pass the test.)
+        let tags = &self.tags[i * self.width..(i + 1) * self.width];
+        for ((beta, lo, hi), &tag) in self.bands(i).iter().zip(tags).take(p.rows) {
+            let v = beta * x;
+            consider((hi + v - u).min(u - (lo + v)), (hi - lo).max(1e-300), tag);
         }
         (best.0 / best.1, best.2)
     }
