@@ -188,11 +188,14 @@ fn stage(st: &mut Constraints, at: &Point, s: f64, limits: &Limits, drives: Opti
     let (d1, d2, [c, a, b]) = (&at.d1, &at.d2, &at.tau);
     check_static(c, s, limits, drives)?;
     st.next_point();
+    // 1/q′ and 1/a of the six joints together (SIMD divisions).
+    let inv = |v: &Vector6<f64>| -> [f64; NJ] { std::array::from_fn(|j| 1.0 / v[j]) };
+    let (inv_d1, inv_a) = (inv(d1), inv(a));
     for j in 0..NJ {
         let joint = j + 1;
         if let Some(v) = limits.qd_max[j] {
             if d1[j] != 0.0 {
-                st.bound_x((v / d1[j]).powi(2), Limit::Speed(joint).tag());
+                st.bound_x((v * inv_d1[j]).powi(2), Limit::Speed(joint).tag());
             }
         }
         if let Some(d) = drives {
@@ -206,10 +209,12 @@ fn stage(st: &mut Constraints, at: &Point, s: f64, limits: &Limits, drives: Opti
     for j in 0..NJ {
         let joint = j + 1;
         if let Some(acc) = limits.qdd_max[j] {
-            st.push(Row { a: d1[j], b: d2[j], lo: -acc, hi: acc, tag: Limit::Acceleration(joint).tag() });
+            let row = Row { a: d1[j], b: d2[j], lo: -acc, hi: acc, tag: Limit::Acceleration(joint).tag() };
+            st.push_with_inverse(row, inv_d1[j]);
         }
         if let Some(t) = limits.tau_max[j] {
-            st.push(Row { a: a[j], b: b[j], lo: -t - c[j], hi: t - c[j], tag: Limit::Torque(joint).tag() });
+            let row = Row { a: a[j], b: b[j], lo: -t - c[j], hi: t - c[j], tag: Limit::Torque(joint).tag() };
+            st.push_with_inverse(row, inv_a[j]);
         }
         if let Some(d) = drives {
             if let Some(p) = d.peak_torque[j].map(|p| p * k) {

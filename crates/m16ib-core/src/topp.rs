@@ -304,6 +304,14 @@ impl Constraints {
     /// Before [`Constraints::next_point`], or past the `rows` of [`Constraints::with_capacity`].
     #[inline(always)]
     pub fn push(&mut self, r: Row) {
+        self.push_with_inverse(r, 1.0 / r.a);
+    }
+
+    /// [`Constraints::push`] with `inv_a` = 1/`r.a` given: the inverses of
+    /// several rows computed together take a few SIMD divisions instead of
+    /// one division each.
+    #[inline(always)]
+    pub fn push_with_inverse(&mut self, r: Row, inv_a: f64) {
         let (rows, w) = (self.rows, self.width);
         let i = self.points.len().wrapping_sub(1);
         let Some(p) = self.points.last_mut() else {
@@ -335,7 +343,7 @@ impl Constraints {
         p.bands += 1;
         // (lo − b x)/a and (hi − b x)/a; which is the lower bound depends on the sign of a,
         // found by comparing them (the sign of a is as likely one way as the other: no branch).
-        let inv = 1.0 / r.a;
+        let inv = inv_a;
         let (p, q) = (r.lo * inv, r.hi * inv);
         let (l, h) = if r.lo <= r.hi { (p.min(q), p.max(q)) } else { (p.max(q), p.min(q)) }; // lo > hi: empty
         self.set(i, k, (-r.b * inv, l, h));
