@@ -253,12 +253,12 @@ struct Point {
 fn coefficients(robot: &Robot, path: &PathFn, s: &[f64], buf: &mut Batch, out: &mut Vec<Point>) -> Result<()> {
     let n = s.len() * NJ;
     let Batch { q_rest, qdd_rest, tau_rest, q, qd, qdd, tau } = buf;
+    // Sized, not cleared: every entry is written below for each block, except the rows
+    // (q, 0, 0) of qdd_rest, which stay as zeros (rows are only ever added as zeros).
     for (v, len) in [(&mut *q_rest, 2 * n), (&mut *qdd_rest, 2 * n), (&mut *tau_rest, 2 * n)] {
-        v.clear();
         v.resize(len, 0.0);
     }
     for v in [&mut *q, &mut *qd, &mut *qdd, &mut *tau] {
-        v.clear();
         v.resize(n, 0.0);
     }
     out.clear();
