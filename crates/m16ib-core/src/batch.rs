@@ -148,83 +148,93 @@ pub fn simd_lanes() -> usize {
     4
 }
 
-/// τ of states at rest, θ̇ = 0 (rows of the N×6 `q` and `qdd`): M(θ)θ̈ + g(θ),
-/// the recursion without its terms in ω (which vanish there), as TOPP-RA's
-/// coefficients need it ([`crate::retime`]). The values of [`rnea_batch`] with
-/// θ̇ = 0, up to the sign of a zero.
-pub(crate) fn rnea_rows_at_rest(robot: &Robot, q: &[f64], qdd: &[f64], tau: &mut [f64]) {
-    serial::<true>(robot, q, qdd, qdd, tau)
+/// TOPP-RA's torque coefficients ([`crate::retime`]) at the path points given
+/// as rows of the N×6 `q`, `d1` = q′ and `d2` = q″: rows 3k, 3k + 1, 3k + 2 of
+/// `tau` (3N×6) are τ(q, 0, 0), τ(q, 0, q′) and τ(q, q′, q″) of point k. The
+/// three recursions of a point share its sines and cosines, in SIMD blocks as
+/// [`rnea_batch`]'s; the two at rest leave out the terms in ω, which vanish
+/// there. The values of [`Robot::rnea`], up to the sign of a zero.
+pub(crate) fn rnea_coefficients(robot: &Robot, q: &[f64], d1: &[f64], d2: &[f64], tau: &mut [f64]) {
+    serial::<true>(robot, q, d1, d2, tau)
 }
 
-/// The states in order, whole SIMD blocks then one by one; with `AT_REST`, θ̇ = 0
-/// and `qd` is not read.
-fn serial<const AT_REST: bool>(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
-    let done = blocks::<AT_REST>(robot, q, qd, qdd, tau);
+/// The states in order, whole SIMD blocks then one by one: τ(q, qd, qdd) per
+/// row, or with `COEFF` the three rows of [`rnea_coefficients`] (qd = q′, qdd = q″).
+fn serial<const COEFF: bool>(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+    let done = blocks::<COEFF>(robot, q, qd, qdd, tau);
+    let rows = if COEFF { 3 } else { 1 };
     let a = robot.armature();
     if a != [0.0; NJ] {
-        // The rotor inertias' share, added as Robot::rnea adds it.
-        for (t, x) in tau[..done * NJ].chunks_exact_mut(NJ).zip(qdd.chunks_exact(NJ)) {
+        // The rotor inertias' share, added as Robot::rnea adds it: a·θ̈ of each row.
+        let per_state = tau[..done * rows * NJ].chunks_exact_mut(rows * NJ);
+        for (t, (x, y)) in per_state.zip(qd.chunks_exact(NJ).zip(qdd.chunks_exact(NJ))) {
             for j in 0..NJ {
-                t[j] += a[j] * x[j];
+                if COEFF {
+                    t[NJ + j] += a[j] * x[j];
+                    t[2 * NJ + j] += a[j] * y[j];
+                } else {
+                    t[j] += a[j] * y[j];
+                }
             }
         }
     }
+    let z = Vector6::zeros();
     for k in done..q.len() / NJ {
-        let qd_k = if AT_REST { Vector6::zeros() } else { row(qd, k) };
-        let t = robot.rnea(&row(q, k), &qd_k, &row(qdd, k));
-        tau[k * NJ..(k + 1) * NJ].copy_from_slice(t.as_slice());
+        let (qk, qd_k, qdd_k) = (row(q, k), row(qd, k), row(qdd, k));
+        let out = &mut tau[k * rows * NJ..(k + 1) * rows * NJ];
+        if COEFF {
+            for (r, (v, w)) in [(z, z), (z, qd_k), (qd_k, qdd_k)].into_iter().enumerate() {
+                out[r * NJ..(r + 1) * NJ].copy_from_slice(robot.rnea(&qk, &v, &w).as_slice());
+            }
+        } else {
+            out.copy_from_slice(robot.rnea(&qk, &qd_k, &qdd_k).as_slice());
+        }
     }
 }
 
 /// The states of whole SIMD blocks, [`simd_lanes`] at a time, with fused
 /// multiply–adds exactly when [`Robot::rnea`] uses them ([`fused`]); returns
 /// how many states it did.
-fn blocks<const AT_REST: bool>(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
+fn blocks<const COEFF: bool>(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
     #[cfg(target_arch = "x86_64")]
     if fused() {
         return if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the processor has AVX-512F, AVX2 and FMA, checked just above.
-            unsafe { blocks_avx512::<AT_REST>(robot, q, qd, qdd, tau) }
+            unsafe { blocks_avx512::<COEFF>(robot, q, qd, qdd, tau) }
         } else {
             // SAFETY: the processor has AVX2 and FMA (`fused`).
-            unsafe { blocks_avx2::<AT_REST>(robot, q, qd, qdd, tau) }
+            unsafe { blocks_avx2::<COEFF>(robot, q, qd, qdd, tau) }
         };
     }
-    blocks_simd::<4, false, AT_REST>(robot, q, qd, qdd, tau)
+    blocks_simd::<4, false, COEFF>(robot, q, qd, qdd, tau)
 }
 
 /// # Safety
 /// The processor must have AVX-512F, AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn blocks_avx512<const AT_REST: bool>(
+unsafe fn blocks_avx512<const COEFF: bool>(
     robot: &Robot,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
     tau: &mut [f64],
 ) -> usize {
-    blocks_simd::<8, true, AT_REST>(robot, q, qd, qdd, tau)
+    blocks_simd::<8, true, COEFF>(robot, q, qd, qdd, tau)
 }
 
 /// # Safety
 /// The processor must have AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn blocks_avx2<const AT_REST: bool>(
-    robot: &Robot,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    tau: &mut [f64],
-) -> usize {
-    blocks_simd::<4, true, AT_REST>(robot, q, qd, qdd, tau)
+unsafe fn blocks_avx2<const COEFF: bool>(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> usize {
+    blocks_simd::<4, true, COEFF>(robot, q, qd, qdd, tau)
 }
 
 /// The first whole blocks of `N` states, a block at a time: transposed into
 /// structure-of-arrays form, run through the recursion side by side, and back.
 #[inline(always)]
-fn blocks_simd<const N: usize, const F: bool, const AT_REST: bool>(
+fn blocks_simd<const N: usize, const F: bool, const COEFF: bool>(
     robot: &Robot,
     q: &[f64],
     qd: &[f64],
@@ -234,18 +244,29 @@ fn blocks_simd<const N: usize, const F: bool, const AT_REST: bool>(
     // Joint j of the block's state l sits at x[l·6 + j].
     let soa =
         |x: &[f64]| -> [Lanes<N, F>; NJ] { std::array::from_fn(|j| Lanes(std::array::from_fn(|l| x[l * NJ + j]))) };
+    let rows = if COEFF { 3 } else { 1 };
     let blocks = q.len() / (NJ * N);
     for ((out, x), (xd, xdd)) in tau
-        .chunks_exact_mut(NJ * N)
+        .chunks_exact_mut(rows * NJ * N)
         .zip(q.chunks_exact(NJ * N))
         .zip(qd.chunks_exact(NJ * N).zip(qdd.chunks_exact(NJ * N)))
     {
-        let xd = if AT_REST { [Lanes([0.0; N]); NJ] } else { soa(xd) };
-        let t = crate::rnea_fast::rnea_generic_with::<AT_REST, _>(&robot.bodies, &soa(x), &xd, &soa(xdd));
-        for (j, tj) in t.iter().enumerate() {
-            for l in 0..N {
-                out[l * NJ + j] = tj.0[l];
+        let (x, xd, xdd) = (soa(x), soa(xd), soa(xdd));
+        // Row r of state l sits at out[(l·rows + r)·6 + j].
+        let mut put = |r: usize, t: [Lanes<N, F>; NJ]| {
+            for (j, tj) in t.iter().enumerate() {
+                for l in 0..N {
+                    out[(l * rows + r) * NJ + j] = tj.0[l];
+                }
             }
+        };
+        if COEFF {
+            let [c, ac, bc] = crate::rnea_fast::rnea_coefficients_generic(&robot.bodies, &x, &xd, &xdd);
+            put(0, c);
+            put(1, ac);
+            put(2, bc);
+        } else {
+            put(0, crate::rnea_fast::rnea_generic(&robot.bodies, &x, &xd, &xdd));
         }
     }
     blocks * N
@@ -253,18 +274,19 @@ fn blocks_simd<const N: usize, const F: bool, const AT_REST: bool>(
 
 #[cfg(test)]
 mod tests {
-    use super::{rnea_batch, rnea_rows_at_rest};
+    use super::{rnea_batch, rnea_coefficients};
     use crate::consts::NJ;
     use crate::inertia::Payload;
     use crate::pose::Pose;
     use crate::robot::Robot;
     use nalgebra::{Rotation3, Translation3};
 
-    /// The recursion at rest equals the full one with θ̇ = 0 (== treats ±0 alike), on
-    /// whole SIMD blocks and the states after them, for the M-16iB's code and a general
-    /// chain's, with rotor inertias; and it is no copy of the full one: with θ̇ ≠ 0 the two differ.
+    /// TOPP-RA's three rows per point equal [`rnea_batch`] of their states (== treats
+    /// ±0 alike), on whole SIMD blocks and the states after them, for the M-16iB's code
+    /// and a general chain's, with rotor inertias; and the second row, at rest, is no
+    /// copy of the full recursion: given θ̇ = q′ the full one differs.
     #[test]
-    fn the_recursion_at_rest_equals_the_full_one_with_zero_rates() {
+    fn the_coefficient_rows_equal_the_batch_of_their_states() {
         let m16ib = Robot::m16ib(2.0).with_armature([1.0, 2.0, 0.5, 0.1, 0.1, 0.05]).unwrap();
         let placements: [Pose; NJ] = std::array::from_fn(|i| {
             let k = i as f64;
@@ -288,14 +310,23 @@ mod tests {
             let n = 37; // four blocks of 8 and five states after them
             let x = |k: usize, scale: f64| ((k * 7919 % 1000) as f64 * 1e-3 - 0.5) * scale;
             let q: Vec<f64> = (0..NJ * n).map(|k| x(k, 4.0)).collect();
-            let qdd: Vec<f64> = (0..NJ * n).map(|k| x(k + 3, 10.0)).collect();
-            let (mut rest, mut full) = (vec![0.0; NJ * n], vec![0.0; NJ * n]);
-            rnea_rows_at_rest(&robot, &q, &qdd, &mut rest);
-            rnea_batch(&robot, &q, &vec![0.0; NJ * n], &qdd, &mut full, 1).unwrap();
-            assert_eq!(rest, full);
-            let qd: Vec<f64> = (0..NJ * n).map(|k| x(k + 5, 2.0)).collect();
-            rnea_batch(&robot, &q, &qd, &qdd, &mut full, 1).unwrap();
-            assert!(rest.iter().zip(&full).any(|(a, b)| (a - b).abs() > 1e-3));
+            let d1: Vec<f64> = (0..NJ * n).map(|k| x(k + 3, 10.0)).collect();
+            let d2: Vec<f64> = (0..NJ * n).map(|k| x(k + 5, 20.0)).collect();
+            let mut rows = vec![0.0; 3 * NJ * n];
+            rnea_coefficients(&robot, &q, &d1, &d2, &mut rows);
+            let zero = vec![0.0; NJ * n];
+            for (r, (qd, qdd)) in [(&zero, &zero), (&zero, &d1), (&d1, &d2)].into_iter().enumerate() {
+                let mut full = vec![0.0; NJ * n];
+                rnea_batch(&robot, &q, qd, qdd, &mut full, 1).unwrap();
+                for k in 0..n {
+                    let (got, want) = (&rows[(3 * k + r) * NJ..(3 * k + r + 1) * NJ], &full[k * NJ..(k + 1) * NJ]);
+                    assert_eq!(got, want, "point {k}, row {r}");
+                }
+            }
+            // The second row, at rest, against the full recursion given θ̇ = q′: they differ.
+            let mut moving = vec![0.0; NJ * n];
+            rnea_batch(&robot, &q, &d1, &d1, &mut moving, 1).unwrap();
+            assert!((0..NJ * n).any(|i| (rows[(3 * (i / NJ) + 1) * NJ + i % NJ] - moving[i]).abs() > 1e-3));
         }
     }
 }

@@ -245,54 +245,42 @@ struct Point {
 }
 
 /// c = RNEA(q, 0, 0), a = RNEA(q, 0, q′) − c, b = RNEA(q, q′, q″) − c at every
-/// grid point s of `path` (q, q′, q″ = `path(s)`), into `out`: the recursions
-/// run as rows of batches (several states per SIMD instruction), the two at
-/// rest (c and a + c) by the recursion without its terms in ω
-/// ([`batch::rnea_rows_at_rest`]), b + c by [`batch::rnea_batch`]; the rotors'
-/// share (armature) included as [`Robot::rnea`] adds it. `buf` holds the rows.
-fn coefficients(robot: &Robot, path: &PathFn, s: &[f64], buf: &mut Batch, out: &mut Vec<Point>) -> Result<()> {
+/// grid point s of `path` (q, q′, q″ = `path(s)`), into `out`: the three
+/// recursions of a point share its sines and cosines and run in SIMD blocks of
+/// points ([`batch::rnea_coefficients`]), the two at rest without their terms
+/// in ω; the rotors' share (armature) included as [`Robot::rnea`] adds it.
+/// `buf` holds the rows.
+fn coefficients(robot: &Robot, path: &PathFn, s: &[f64], buf: &mut Batch, out: &mut Vec<Point>) {
     let n = s.len() * NJ;
-    let Batch { q_rest, qdd_rest, tau_rest, q, qd, qdd, tau } = buf;
-    // Sized, not cleared: every entry is written below for each block, except the rows
-    // (q, 0, 0) of qdd_rest, which stay as zeros (rows are only ever added as zeros).
-    for (v, len) in [(&mut *q_rest, 2 * n), (&mut *qdd_rest, 2 * n), (&mut *tau_rest, 2 * n)] {
-        v.resize(len, 0.0);
-    }
-    for v in [&mut *q, &mut *qd, &mut *qdd, &mut *tau] {
+    let Batch { q, d1, d2, tau } = buf;
+    // Sized, not cleared: every entry is written below for each block.
+    for v in [&mut *q, &mut *d1, &mut *d2] {
         v.resize(n, 0.0);
     }
+    tau.resize(3 * n, 0.0);
     out.clear();
     for (i, &si) in s.iter().enumerate() {
-        let (x, d1, d2) = path(si);
-        let row = |k: usize| NJ * k..NJ * (k + 1);
-        // At rest: row 2i is (q, 0, 0), row 2i + 1 is (q, 0, q′).
-        q_rest[row(2 * i)].copy_from_slice(x.as_slice());
-        q_rest[row(2 * i + 1)].copy_from_slice(x.as_slice());
-        qdd_rest[row(2 * i + 1)].copy_from_slice(d1.as_slice());
-        q[row(i)].copy_from_slice(x.as_slice());
-        qd[row(i)].copy_from_slice(d1.as_slice());
-        qdd[row(i)].copy_from_slice(d2.as_slice());
-        out.push(Point { d1, d2, tau: [Vector6::zeros(); 3] });
+        let (x, v1, v2) = path(si);
+        let row = NJ * i..NJ * (i + 1);
+        q[row.clone()].copy_from_slice(x.as_slice());
+        d1[row.clone()].copy_from_slice(v1.as_slice());
+        d2[row].copy_from_slice(v2.as_slice());
+        out.push(Point { d1: v1, d2: v2, tau: [Vector6::zeros(); 3] });
     }
-    batch::rnea_rows_at_rest(robot, q_rest, qdd_rest, tau_rest);
-    batch::rnea_batch(robot, q, qd, qdd, tau, 1)?;
-    for ((p, rest), moving) in out.iter_mut().zip(tau_rest.chunks_exact(2 * NJ)).zip(tau.chunks_exact(NJ)) {
-        let c = Vector6::from_column_slice(&rest[..NJ]);
-        p.tau = [c, Vector6::from_column_slice(&rest[NJ..]) - c, Vector6::from_column_slice(moving) - c];
+    batch::rnea_coefficients(robot, q, d1, d2, tau);
+    for (p, t) in out.iter_mut().zip(tau.chunks_exact(3 * NJ)) {
+        let row = |r: usize| Vector6::from_column_slice(&t[r * NJ..(r + 1) * NJ]);
+        let c = row(0);
+        p.tau = [c, row(1) - c, row(2) - c];
     }
-    Ok(())
 }
 
-/// The rows of [`coefficients`]' batches, kept from block to block: two states
-/// at rest and one moving per grid point.
+/// The rows of [`coefficients`]' batches, kept from block to block.
 #[derive(Default)]
 struct Batch {
-    q_rest: Vec<f64>,
-    qdd_rest: Vec<f64>,
-    tau_rest: Vec<f64>,
     q: Vec<f64>,
-    qd: Vec<f64>,
-    qdd: Vec<f64>,
+    d1: Vec<f64>,
+    d2: Vec<f64>,
     tau: Vec<f64>,
 }
 
@@ -338,7 +326,7 @@ fn stages(robot: &Robot, path: &PathFn, s: &[f64], limits: &Limits, drives: Opti
     const BLOCK: usize = 64;
     let (mut buf, mut points) = (Batch::default(), Vec::with_capacity(BLOCK));
     for block in s.chunks(BLOCK) {
-        coefficients(robot, path, block, &mut buf, &mut points)?;
+        coefficients(robot, path, block, &mut buf, &mut points);
         for (p, &si) in points.iter().zip(block) {
             stage(&mut stages, p, si, limits, drives)?;
         }

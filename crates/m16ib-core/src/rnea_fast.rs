@@ -384,13 +384,45 @@ pub fn rnea_generic_with<const AT_REST: bool, T: Real>(
     qd: &[T; NJ],
     qdd: &[T; NJ],
 ) -> [T; NJ] {
+    let sc = sin_cos(q);
     const S: [Code; 5] = RNEA_STRUCTURE;
     if is_specialised(c) {
         // The M-16iB's links 1–5, link 6 with any payload.
-        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, AT_REST, T>(c, q, qd, qdd)
+        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, AT_REST, T>(c, &sc, qd, qdd)
     } else {
-        rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, AT_REST, T>(c, q, qd, qdd)
+        rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, AT_REST, T>(c, &sc, qd, qdd)
     }
+}
+
+/// τ of the three states TOPP-RA's coefficients need at one configuration
+/// ([`crate::retime`]): (q, 0, 0) and (q, 0, q′) at rest (as
+/// [`rnea_generic_with`]'s `AT_REST`), then (q, q′, q″); the three recursions
+/// share the sines and cosines of q.
+#[inline(always)]
+pub fn rnea_coefficients_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], d1: &[T; NJ], d2: &[T; NJ]) -> [[T; NJ]; 3] {
+    let sc = sin_cos(q);
+    let zero = [T::splat(0.0); NJ];
+    const S: [Code; 5] = RNEA_STRUCTURE;
+    if is_specialised(c) {
+        [
+            rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, true, T>(c, &sc, &zero, &zero),
+            rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, true, T>(c, &sc, &zero, d1),
+            rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, false, T>(c, &sc, d1, d2),
+        ]
+    } else {
+        [
+            rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, true, T>(c, &sc, &zero, &zero),
+            rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, true, T>(c, &sc, &zero, d1),
+            rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, false, T>(c, &sc, d1, d2),
+        ]
+    }
+}
+
+/// The sine and cosine of each joint angle.
+#[inline(always)]
+fn sin_cos<T: Real>(q: &[T; NJ]) -> [(T, T); NJ] {
+    let (sin, cos) = T::sin_cos6(q);
+    std::array::from_fn(|i| (sin[i], cos[i]))
 }
 
 #[inline(always)]
@@ -405,12 +437,10 @@ fn rnea_with<
     T: Real,
 >(
     c: &ChainBodies,
-    q: &[T; NJ],
+    sc: &[(T, T); NJ],
     qd: &[T; NJ],
     qdd: &[T; NJ],
 ) -> [T; NJ] {
-    let (sin, cos) = T::sin_cos6(q);
-    let sc: [(T, T); NJ] = std::array::from_fn(|i| (sin[i], cos[i]));
     let b = &c.bodies;
     let o0 = Out::base(V3::splat(&c.a_base));
     let o1 = o0.next::<T1, true, AT_REST>(&b[0], sc[0], qd[0], qdd[0]);
