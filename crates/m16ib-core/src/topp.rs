@@ -74,7 +74,7 @@ fn min(a: f64, b: f64) -> f64 {
 }
 
 /// One grid point's bands in structure-of-arrays form: band r is
-/// lo[r] + β[r]·x ≤ u ≤ hi[r] + β[r]·x (lo may be −∞, hi +∞), the bounds one
+/// lo_r + β_r·x ≤ u ≤ hi_r + β_r·x (lo may be −∞, hi +∞), the bounds one
 /// row puts on u at a given x (every bound on u is a line in x; the two of a
 /// row share β). The three slices have one length, a multiple of [`LANES`],
 /// so that each scan runs [`LANES`] bands side by side.
@@ -241,8 +241,8 @@ struct Point {
 /// when the row bounds no u), then one slot for the band x + 2Δ_i u ∈
 /// K_{i+1} (lo = k̲_{i+1}/2Δ_i, hi = k̄_{i+1}/2Δ_i, β = −1/2Δ_i), which the
 /// backward pass of [`topp_ra`] writes and the forward pass reads, then free
-/// bands up to a multiple of [`LANES`]. They are kept in one array, a point's
-/// β, lo and hi each contiguous ([`Bands`]). Built by
+/// bands up to a multiple of four. They are kept in one array, a point's
+/// β, lo and hi each contiguous. Built by
 /// [`Constraints::next_point`], then [`Constraints::push`] and
 /// [`Constraints::bound_x`] for that point.
 #[derive(Clone, Debug, Default)]
