@@ -372,49 +372,34 @@ unsafe fn rnea_fma(c: &ChainBodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &V
 /// τ for one state (`T = f64`) or several side by side (`T = Lanes<N>`).
 #[inline(always)]
 pub fn rnea_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
-    rnea_generic_with::<false, T>(c, q, qd, qdd)
-}
-
-/// [`rnea_generic`], with `AT_REST` for states at rest (θ̇ = 0, `qd` unread): the
-/// terms in ω left out, which then vanish (the same values, up to the sign of a zero).
-#[inline(always)]
-pub fn rnea_generic_with<const AT_REST: bool, T: Real>(
-    c: &ChainBodies,
-    q: &[T; NJ],
-    qd: &[T; NJ],
-    qdd: &[T; NJ],
-) -> [T; NJ] {
-    let sc = sin_cos(q);
-    const S: [Code; 5] = RNEA_STRUCTURE;
-    if is_specialised(c) {
-        // The M-16iB's links 1–5, link 6 with any payload.
-        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, AT_REST, T>(c, &sc, qd, qdd)
-    } else {
-        rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, AT_REST, T>(c, &sc, qd, qdd)
-    }
+    rnea_sc::<false, T>(c, &sin_cos(q), qd, qdd)
 }
 
 /// τ of the three states TOPP-RA's coefficients need at one configuration
-/// ([`crate::retime`]): (q, 0, 0) and (q, 0, q′) at rest (as
-/// [`rnea_generic_with`]'s `AT_REST`), then (q, q′, q″); the three recursions
-/// share the sines and cosines of q.
+/// ([`crate::retime`]): (q, 0, 0) and (q, 0, q′) at rest, then (q, q′, q″);
+/// the three recursions share the sines and cosines of q.
 #[inline(always)]
 pub fn rnea_coefficients_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], d1: &[T; NJ], d2: &[T; NJ]) -> [[T; NJ]; 3] {
     let sc = sin_cos(q);
     let zero = [T::splat(0.0); NJ];
+    [
+        rnea_sc::<true, T>(c, &sc, &zero, &zero),
+        rnea_sc::<true, T>(c, &sc, &zero, d1),
+        rnea_sc::<false, T>(c, &sc, d1, d2),
+    ]
+}
+
+/// τ from the sines and cosines `sc` of q, the M-16iB's code where it applies;
+/// with `AT_REST` for states at rest (θ̇ = 0, `qd` unread): the terms in ω left
+/// out, which then vanish (the same values, up to the sign of a zero).
+#[inline(always)]
+fn rnea_sc<const AT_REST: bool, T: Real>(c: &ChainBodies, sc: &[(T, T); NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
     const S: [Code; 5] = RNEA_STRUCTURE;
     if is_specialised(c) {
-        [
-            rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, true, T>(c, &sc, &zero, &zero),
-            rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, true, T>(c, &sc, &zero, d1),
-            rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, false, T>(c, &sc, d1, d2),
-        ]
+        // The M-16iB's links 1–5, link 6 with any payload.
+        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, AT_REST, T>(c, sc, qd, qdd)
     } else {
-        [
-            rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, true, T>(c, &sc, &zero, &zero),
-            rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, true, T>(c, &sc, &zero, d1),
-            rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, false, T>(c, &sc, d1, d2),
-        ]
+        rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, AT_REST, T>(c, sc, qd, qdd)
     }
 }
 

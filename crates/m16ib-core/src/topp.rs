@@ -53,7 +53,7 @@ const LANES: usize = 4;
 /// The band that bounds nothing (β, lo, hi): padding, and rows that bound no u.
 const FREE: (f64, f64, f64) = (0.0, f64::NEG_INFINITY, f64::INFINITY);
 
-/// The greater of a and b (b when a is −∞ and b NaN; NaN never arises from finite x).
+/// The greater of a and b (a when they are equal or either is NaN: as `_mm256_max_pd(b, a)`).
 #[inline(always)]
 fn max(a: f64, b: f64) -> f64 {
     if b > a {
@@ -63,7 +63,7 @@ fn max(a: f64, b: f64) -> f64 {
     }
 }
 
-/// The lesser of a and b.
+/// The lesser of a and b (a when they are equal or either is NaN).
 #[inline(always)]
 fn min(a: f64, b: f64) -> f64 {
     if b < a {
@@ -342,11 +342,10 @@ impl Constraints {
         }
         p.bands += 1;
         // (lo − b x)/a and (hi − b x)/a; which is the lower bound depends on the sign of a,
-        // found by comparing them (the sign of a is as likely one way as the other: no branch).
-        let inv = inv_a;
-        let (p, q) = (r.lo * inv, r.hi * inv);
-        let (l, h) = if r.lo <= r.hi { (p.min(q), p.max(q)) } else { (p.max(q), p.min(q)) }; // lo > hi: empty
-        self.set(i, k, (-r.b * inv, l, h));
+        // found by comparing them (the sign is as likely one way as the other: no branch on it).
+        let (u_lo, u_hi) = (r.lo * inv_a, r.hi * inv_a);
+        let (l, h) = if r.lo <= r.hi { (u_lo.min(u_hi), u_lo.max(u_hi)) } else { (u_lo.max(u_hi), u_lo.min(u_hi)) }; // lo > hi: empty
+        self.set(i, k, (-r.b * inv_a, l, h));
         self.tags[i * w + k] = r.tag;
     }
 
