@@ -121,6 +121,8 @@ fn bad_paths_and_limits_are_refused_by_name() {
     let ok = straight(5, from, from + Vector6::repeat(0.5));
     let e = retime(&robot, &ok, &tight, None, &spec).unwrap_err().to_string();
     assert!(e.contains("joint 2") && e.contains("static torque"), "{e}");
+    // The limit as the user gave it, not as shrunk by SAFETY inside.
+    assert!(e.contains("torque 1 N·m"), "{e}");
     // No limit at all: no fastest motion.
     let e = retime(&robot, &ok, &Limits::default(), None, &spec).unwrap_err().to_string();
     assert!(e.contains("no speed, acceleration or torque limit"), "{e}");

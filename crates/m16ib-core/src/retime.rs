@@ -180,13 +180,12 @@ fn shrunk(limits: &Limits) -> Limits {
     Limits { qd_max: k(&limits.qd_max), qdd_max: k(&limits.qdd_max), tau_max: k(&limits.tau_max), ..*limits }
 }
 
-/// The constraints at grid point s (see the module doc), `limits` shrunk: from
+/// The constraints at a grid point (see the module doc), `limits` shrunk: from
 /// the path's derivatives q′ = `d1`, q″ = `d2` there and the torque
 /// coefficients τ = a s̈ + b ṡ² + c ([`coefficients`]). Added to `st` as its next point.
-fn stage(st: &mut Constraints, at: &Point, s: f64, limits: &Limits, drives: Option<&Drives>) -> Result<()> {
+fn stage(st: &mut Constraints, at: &Point, limits: &Limits, drives: Option<&Drives>) {
     let k = 1.0 - SAFETY; // the drives' limits; `limits` come shrunk ([`shrunk`])
     let (d1, d2, [c, a, b]) = (&at.d1, &at.d2, &at.tau);
-    check_static(c, s, limits, drives)?;
     st.next_point();
     // 1/q′ and 1/a of the six joints together (SIMD divisions).
     let inv = |v: &Vector6<f64>| -> [f64; NJ] { std::array::from_fn(|j| 1.0 / v[j]) };
@@ -234,7 +233,6 @@ fn stage(st: &mut Constraints, at: &Point, s: f64, limits: &Limits, drives: Opti
             }
         }
     }
-    Ok(())
 }
 
 /// What a stage needs of the path at its grid point: q′, q″ and [c, a, b].
@@ -284,7 +282,8 @@ struct Batch {
     tau: Vec<f64>,
 }
 
-/// The static check: at rest the torques are g(q); a limit below them makes the path infeasible.
+/// The static check: at rest the torques are g(q); a limit below them makes the path
+/// infeasible. `limits` as the user gave them (not shrunk), so that the message names them.
 fn check_static(g: &Vector6<f64>, s: f64, limits: &Limits, drives: Option<&Drives>) -> Result<()> {
     for j in 0..NJ {
         if let Some(t) = limits.tau_max[j] {
@@ -315,8 +314,10 @@ fn check_static(g: &Vector6<f64>, s: f64, limits: &Limits, drives: Option<&Drive
     Ok(())
 }
 
-/// The stage of every grid point.
+/// The stage of every grid point, after its static check against `limits`; the rows
+/// from `limits` shrunk ([`shrunk`]).
 fn stages(robot: &Robot, path: &PathFn, s: &[f64], limits: &Limits, drives: Option<&Drives>) -> Result<Constraints> {
+    let shrunk_limits = shrunk(limits);
     // Rows per point: one per acceleration and torque limit, two per motor torque limit.
     let count = |l: &[Option<f64>; NJ]| l.iter().flatten().count();
     let motor = drives.map_or(0, |d| 2 * count(&d.peak_torque));
@@ -328,7 +329,8 @@ fn stages(robot: &Robot, path: &PathFn, s: &[f64], limits: &Limits, drives: Opti
     for block in s.chunks(BLOCK) {
         coefficients(robot, path, block, &mut buf, &mut points);
         for (p, &si) in points.iter().zip(block) {
-            stage(&mut stages, p, si, limits, drives)?;
+            check_static(&p.tau[0], si, limits, drives)?;
+            stage(&mut stages, p, &shrunk_limits, drives);
         }
     }
     Ok(stages)
@@ -343,7 +345,6 @@ fn solve(
     drives: Option<&Drives>,
 ) -> Result<(Profile, Constraints)> {
     let s: Vec<f64> = (0..=intervals).map(|i| i as f64 / intervals as f64).collect();
-    let limits = &shrunk(limits);
     let mut stages = stages(robot, path, &s, limits, drives)?;
     if stages.is_unbounded() {
         return Err(Error::invalid(
