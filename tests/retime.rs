@@ -1,7 +1,8 @@
 //! The fastest motion (TOPP-RA, `retime`): against the closed-form
 //! time-optimal trapezoid on a straight joint-space path, the limits at every
 //! output sample (torques recomputed from the output), the lift's path under
-//! torque limits, and bad paths and limits. (toppra itself, the reference
+//! torque limits, a limit or the controllable set's edge active on every grid
+//! interval, and bad paths and limits. (toppra itself, the reference
 //! implementation, is compared in tests/python/test_retime.py.)
 
 use m16ib_core::drives::Drives;
@@ -186,4 +187,54 @@ fn the_optimal_profile_on_the_exact_line_stays_on_it_and_matches_the_spline_s_ti
     let spline = retime(&robot, &plan, &limits, None, &rspec).unwrap();
     let (a, b) = (exact.profile.duration(), spline.profile.duration());
     assert!((a - b).abs() < 1e-3 * a, "exact line {a} s, spline {b} s");
+}
+
+#[test]
+fn on_every_grid_interval_some_constraint_is_active() {
+    // The bang-bang structure of a time-optimal profile (issue #14): on each interval
+    // [s_i, s_{i+1}] the chosen (u_i, x_i) either meets a limit at s_i — joint speed,
+    // acceleration or torque, recomputed here from the spline and `Robot::rnea`, not from
+    // the solver's rows — or ends on the edge of the controllable set, x_{i+1} = k̄_{i+1}.
+    let robot = Robot::m16ib(2.0);
+    let plan = lift(&robot, &LiftSpec::default()).unwrap();
+    let mut limits = Limits::from_robot(&robot);
+    limits.qdd_max = [200f64, 200.0, 200.0, 400.0, 400.0, 600.0].map(|a| Some(a.to_radians()));
+    limits.tau_max = [Some(100.0), Some(300.0), Some(80.0), Some(20.0), Some(20.0), Some(10.0)];
+    let r = retime(&robot, &plan, &limits, None, &RetimeSpec { grid: Some(1000), dt: 0.01 }).unwrap();
+    let p = &r.profile;
+    let spline = JointSpline::new(&plan.q).unwrap();
+    let tol = 1e-6; // relative
+    let (mut on_limit, mut on_edge) = (0, 0);
+    for i in 0..p.u.len() {
+        let (u, x) = (p.u[i], p.x[i]);
+        let (q, d1, d2) = spline.eval(p.s[i]);
+        let (qd, qdd) = (d1 * x.sqrt(), d2 * x + d1 * u);
+        let tau = robot.rnea(&q, &qd, &qdd);
+        // The least slack, relative to each limit.
+        let slack = (0..NJ)
+            .flat_map(|j| {
+                [
+                    1.0 - qd[j].abs() / limits.qd_max[j].unwrap(),
+                    1.0 - qdd[j].abs() / limits.qdd_max[j].unwrap(),
+                    1.0 - tau[j].abs() / limits.tau_max[j].unwrap(),
+                ]
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(slack > -tol, "interval {i}: a limit passed by {}", -slack);
+        let edge = p.controllable[i + 1].1;
+        let x_next = x + 2.0 * (p.s[i + 1] - p.s[i]) * u;
+        if slack < tol {
+            on_limit += 1;
+        } else if (edge - x_next).abs() <= tol * edge.max(1e-12) {
+            on_edge += 1;
+        } else {
+            panic!(
+                "interval {i} (s = {}): no constraint active (least slack {slack}, x_next {x_next}, k̄ {edge})",
+                p.s[i]
+            );
+        }
+    }
+    // On braking arcs too a limit at s_i is active (u at the least it allows): only the
+    // switches between arcs, and the last interval onto rest, end on the edge alone.
+    assert!(on_edge <= 5, "{on_limit} intervals on a limit, {on_edge} on the edge alone");
 }
