@@ -22,7 +22,10 @@
 //! LP solver: for a given x the feasible u form the interval [max_j L_j(x),
 //! min_k H_k(x)] of the lower and upper bounds the rows put on u (each linear
 //! in x), so x is feasible exactly when L_j(x) ≤ H_k(x) for every pair (j, k):
-//! one linear inequality in x per pair. K_i is the interval they leave.
+//! one linear inequality in x per pair. K_i is the interval they leave. Its
+//! ends are found without forming the pairs, by Newton's method on the convex
+//! gap max_j L_j(x) − min_k H_k(x) (`feasible_x`); the tests check them
+//! against the pairwise scan.
 //!
 //! The constraints hold at the grid points; in between, s̈ is constant and
 //! ṡ² linear in s, and the limits are met up to the variation of the path's
