@@ -124,6 +124,12 @@ fn bad_paths_and_limits_are_refused_by_name() {
     assert!(e.contains("joint 2") && e.contains("static torque"), "{e}");
     // The limit as the user gave it, not as shrunk by SAFETY inside.
     assert!(e.contains("torque 1 N·m"), "{e}");
+    // A limit equal to the static torque at the start: refused by name too (the rows impose
+    // it less SAFETY, so no motion from rest meets it).
+    let g1 = robot.rnea(&ok.q[0], &Vector6::zeros(), &Vector6::zeros())[1].abs();
+    tight.tau_max[1] = Some(g1);
+    let e = retime(&robot, &ok, &tight, None, &spec).unwrap_err().to_string();
+    assert!(e.contains("joint 2") && e.contains("static torque"), "{e}");
     // No limit at all: no fastest motion.
     let e = retime(&robot, &ok, &Limits::default(), None, &spec).unwrap_err().to_string();
     assert!(e.contains("no speed, acceleration or torque limit"), "{e}");
@@ -194,7 +200,8 @@ fn on_every_grid_interval_some_constraint_is_active() {
     // The bang-bang structure of a time-optimal profile (issue #14): on each interval
     // [s_i, s_{i+1}] the chosen (u_i, x_i) either meets a limit at s_i — joint speed,
     // acceleration or torque, recomputed here from the spline and `Robot::rnea`, not from
-    // the solver's rows — or ends on the edge of the controllable set, x_{i+1} = k̄_{i+1}.
+    // the solver's rows (so the rows are checked against the dynamics too) — or ends on
+    // the edge of the controllable set, x_{i+1} = k̄_{i+1}. No limit passed at any s_i.
     let robot = Robot::m16ib(2.0);
     let plan = lift(&robot, &LiftSpec::default()).unwrap();
     let mut limits = Limits::from_robot(&robot);
@@ -221,11 +228,16 @@ fn on_every_grid_interval_some_constraint_is_active() {
             })
             .fold(f64::INFINITY, f64::min);
         assert!(slack > -tol, "interval {i}: a limit passed by {}", -slack);
-        let edge = p.controllable[i + 1].1;
-        let x_next = x + 2.0 * (p.s[i + 1] - p.s[i]) * u;
+        // x_{i+1} = x_i + 2Δu_i as the profile holds it, and the end of the interval on k̄_{i+1}.
+        let (x_next, edge) = (p.x[i + 1], p.controllable[i + 1].1);
+        let step = x + 2.0 * (p.s[i + 1] - p.s[i]) * u;
+        assert!(
+            (x_next - step).abs() <= 1e-9 * x.max(x_next).max(1e-9),
+            "interval {i}: x_next {x_next}, x + 2Δu {step}"
+        );
         if slack < tol {
             on_limit += 1;
-        } else if (edge - x_next).abs() <= tol * edge.max(1e-12) {
+        } else if (edge - x_next).abs() <= tol * edge.max(x) {
             on_edge += 1;
         } else {
             panic!(
@@ -234,7 +246,7 @@ fn on_every_grid_interval_some_constraint_is_active() {
             );
         }
     }
-    // On braking arcs too a limit at s_i is active (u at the least it allows): only the
-    // switches between arcs, and the last interval onto rest, end on the edge alone.
+    // On braking arcs too a limit at s_i is active (u at the least it allows): only a few
+    // intervals, at the switches between arcs, end on the edge alone.
     assert!(on_edge <= 5, "{on_limit} intervals on a limit, {on_edge} on the edge alone");
 }

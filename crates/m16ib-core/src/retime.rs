@@ -282,17 +282,19 @@ struct Batch {
     tau: Vec<f64>,
 }
 
-/// The static check: at rest the torques are g(q); a limit below them makes the path
-/// infeasible. `limits` as the user gave them (not shrunk), so that the message names them.
+/// The static check: at rest the torques are g(q); a limit that does not exceed them,
+/// as the rows impose it (shrunk by [`SAFETY`]), makes the path infeasible. `limits`
+/// as the user gave them, so that the message names them.
 fn check_static(g: &Vector6<f64>, s: f64, limits: &Limits, drives: Option<&Drives>) -> Result<()> {
     for j in 0..NJ {
         if let Some(t) = limits.tau_max[j] {
-            if g[j].abs() > t {
+            if g[j].abs() > t * (1.0 - SAFETY) {
                 return Err(Error::invalid(
                     "limits",
                     format!("joint {} torque {t} N·m", j + 1),
                     format!(
-                        "is below the static torque {:.4} N·m that holds the arm at s = {s:.4} of the path",
+                        "does not exceed the static torque {:.6} N·m that holds the arm at s = {s:.4} of the path \
+                         (every limit is imposed less {SAFETY:e} of itself)",
                         g[j].abs()
                     ),
                 ));
