@@ -349,7 +349,7 @@ def test_the_gil_check_catches_a_call_that_holds_it(rng):
 def test_batch_rnea_releases_the_gil(robot, rng):
     """While a large batch runs in another thread, this thread keeps running
     Python: its longest pause is much shorter than the call."""
-    n = 1_200_000  # about 0.5 s
+    n = 4_000_000  # 0.3–1 s (1.2 million took only 0.084 s in one CI run)
     q = random_states(rng, robot, n)
     assert releases_the_gil(lambda: robot.rnea(q, q, q)).shape == (n, 6)
 
