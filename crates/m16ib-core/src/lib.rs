@@ -7,7 +7,7 @@
 //!
 //! The file layout is the table of contents, one algorithm per file, in
 //! layers: each module uses only those above it in this table (checked by
-//! the workspace's `tests/architecture.rs`).
+//! the workspace's `tests/checks/architecture.rs`).
 //!
 //! | layer | module | what |
 //! |---|---|---|

@@ -4,23 +4,8 @@
 //! advertisements, subscribes to `/joint_states` and decodes the first message
 //! with the protobuf schema advertised for it; and the addresses refused.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("live-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use std::process::Command;
+use crate::support::{m16ib, s};
 
 #[cfg(feature = "live")]
 #[test]
@@ -35,7 +20,7 @@ fn a_viewer_receives_the_server_info_the_channels_and_the_first_sample() {
     use tungstenite::client::IntoClientRequest;
     use tungstenite::Message;
 
-    let dir = scratch("viewer");
+    let dir = scratch!("viewer");
     let out = dir.join("out");
     // Port 0: the server takes a free port and prints it.
     let mut child = Command::new(env!("CARGO_BIN_EXE_m16ib"))
@@ -127,7 +112,7 @@ fn a_viewer_receives_the_server_info_the_channels_and_the_first_sample() {
 
 /// A refused run: exit 2, the message names `flag`, and nothing is written.
 fn refused(args: &[&str], flag: &str) {
-    let dir = scratch(&format!("refused-{}", args.len()));
+    let dir = scratch!(&format!("refused-{}", args.len()));
     let out = dir.join("out");
     let mut all = vec!["lift", "--out", s(&out)];
     all.extend_from_slice(args);

@@ -1,22 +1,12 @@
 //! The `m16ib` binary as a user runs it.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-/// A fresh scratch folder under the target directory.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+use std::path::Path;
+use std::process::Command;
+use crate::support::m16ib;
 
 #[test]
 fn lift_writes_trj_and_csv_and_a_summary() {
-    let out = scratch("lift-default");
+    let out = scratch_path!("lift-default");
     let o = m16ib(&["lift", "--mass", "2", "--height", "0.2", "--time", "10", "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let trj = std::fs::read_to_string(out.join("lift.trj")).unwrap();
@@ -48,7 +38,7 @@ fn names(dir: &Path) -> Vec<String> {
 
 #[test]
 fn lift_writes_a_foxglove_log_layout_and_figures_unless_told_not_to() {
-    let out = scratch("lift-viz");
+    let out = scratch_path!("lift-viz");
     let dir = out.to_str().unwrap();
     let o = m16ib(&["lift", "--time", "1", "--dt", "0.05", "--height", "0.02", "--out", dir]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -63,17 +53,17 @@ fn lift_writes_a_foxglove_log_layout_and_figures_unless_told_not_to() {
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("lift.mcap") && stdout.contains("fig12_joint_torques.png"), "{stdout}");
 
-    let bare = scratch("lift-no-viz");
+    let bare = scratch_path!("lift-no-viz");
     let o = m16ib(&["lift", "--time", "1", "--dt", "0.05", "--no-mcap", "--no-plots", "--out", bare.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(names(&bare), ["lift.csv", "lift.summary.json", "lift.trj"]);
 
-    let only_plots = scratch("lift-no-mcap");
+    let only_plots = scratch_path!("lift-no-mcap");
     let o = m16ib(&["lift", "--time", "1", "--dt", "0.05", "--no-mcap", "--out", only_plots.to_str().unwrap()]);
     assert!(o.status.success());
     assert_eq!(names(&only_plots), ["lift.csv", "lift.summary.json", "lift.trj", "plots"]);
 
-    let only_mcap = scratch("lift-no-plots");
+    let only_mcap = scratch_path!("lift-no-plots");
     let o = m16ib(&["lift", "--time", "1", "--dt", "0.05", "--no-plots", "--out", only_mcap.to_str().unwrap()]);
     assert!(o.status.success());
     assert_eq!(names(&only_mcap), ["lift.csv", "lift.layout.json", "lift.mcap", "lift.summary.json", "lift.trj"]);
@@ -81,7 +71,7 @@ fn lift_writes_a_foxglove_log_layout_and_figures_unless_told_not_to() {
 
 #[test]
 fn csv_angles_agree_with_the_trj() {
-    let out = scratch("lift-agree");
+    let out = scratch_path!("lift-agree");
     let o = m16ib(&["lift", "--time", "2", "--dt", "0.01", "--height", "0.05", "--out", out.to_str().unwrap()]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let trj = std::fs::read_to_string(out.join("lift.trj")).unwrap();
@@ -98,7 +88,7 @@ fn csv_angles_agree_with_the_trj() {
 
 /// Runs `lift` with `args` into a fresh folder and checks the refusal.
 fn refused(name: &str, args: &[&str], mention: &str) {
-    let out = scratch(name);
+    let out = scratch_path!(name);
     let mut all = vec!["lift"];
     all.extend_from_slice(args);
     let out_s = out.to_str().unwrap().to_string();
@@ -163,7 +153,7 @@ fn an_unreachable_height_names_the_path_point() {
 
 #[test]
 fn an_unwritable_output_is_refused_without_leftovers() {
-    let base = scratch("unwritable");
+    let base = scratch_path!("unwritable");
     std::fs::create_dir_all(&base).unwrap();
     let file = base.join("a-file");
     std::fs::write(&file, b"x").unwrap();
@@ -178,7 +168,7 @@ fn an_unwritable_output_is_refused_without_leftovers() {
 
 #[test]
 fn a_failed_run_keeps_earlier_outputs_intact() {
-    let out = scratch("keep-earlier");
+    let out = scratch_path!("keep-earlier");
     let dir = out.to_str().unwrap();
     assert!(m16ib(&["lift", "--out", dir]).status.success());
     let before = std::fs::read(out.join("lift.trj")).unwrap();
@@ -192,7 +182,7 @@ fn a_failed_run_keeps_earlier_outputs_intact() {
 #[test]
 fn a_closed_stdout_does_not_panic() {
     // `m16ib lift | head -1`: the reader goes away before the summary is written.
-    let out = scratch("closed-stdout");
+    let out = scratch_path!("closed-stdout");
     let mut child = Command::new(env!("CARGO_BIN_EXE_m16ib"))
         .args(["lift", "--out", out.to_str().unwrap()])
         .stdout(std::process::Stdio::piped())

@@ -2,23 +2,7 @@
 //! through forward dynamics, its files, and bad input.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-/// A fresh scratch folder under the target directory.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("sim-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use crate::support::{m16ib, s};
 
 /// The report's plan, as `lift.csv` in `dir`.
 fn plan(dir: &Path) -> PathBuf {
@@ -36,7 +20,7 @@ fn files(dir: &Path) -> Vec<String> {
 
 #[test]
 fn the_lift_replayed_stays_on_its_plan() {
-    let dir = scratch("lift");
+    let dir = scratch!("lift");
     let csv = plan(&dir);
     let out = dir.join("sim");
     let o = m16ib(&["simulate", "--csv", s(&csv), "--out", s(&out)]);
@@ -68,7 +52,7 @@ fn the_lift_replayed_stays_on_its_plan() {
 
 #[test]
 fn open_loop_and_given_gains_are_reported() {
-    let dir = scratch("gains");
+    let dir = scratch!("gains");
     let csv = plan(&dir);
     let out = dir.join("o");
     let o = m16ib(&["simulate", "--csv", s(&csv), "--open-loop", "--no-mcap", "--no-plots", "--out", s(&out)]);
@@ -96,7 +80,7 @@ fn refused(dir: &Path, args: &[&str], code: i32, needle: &str) {
 
 #[test]
 fn bad_input_is_refused_by_name_and_writes_nothing() {
-    let dir = scratch("bad");
+    let dir = scratch!("bad");
     let csv = plan(&dir);
     let c = s(&csv);
     refused(&dir, &["--csv", c, "--kp", "1,2,-3,4,5,6"], 2, "--kp");

@@ -2,30 +2,11 @@
 //! inertia check on load, `--robot FILE.json` (a DH robot file), `m16ib robot --show` and
 //! `m16ib urdf --robot`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
 use m16ib_core::{Payload, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn ok(o: &Output) {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-}
-
-fn numbers(csv: &str) -> Vec<Vec<f64>> {
-    csv.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect()
-}
+use crate::support::{m16ib, ok, numbers};
 
 const CUBE: [&str; 6] = [
     "--mass",
@@ -38,7 +19,7 @@ const CUBE: [&str; 6] = [
 
 #[test]
 fn the_readme_cube_is_the_payload_of_the_torques() {
-    let dir = scratch("payload-cube");
+    let dir = scratch!("payload-cube");
     let out = dir.to_str().unwrap();
     let mut args = vec!["lift", "--no-mcap", "--no-plots", "--out", out];
     args.extend(CUBE);
@@ -65,20 +46,20 @@ fn the_readme_cube_is_the_payload_of_the_torques() {
 
 #[test]
 fn three_inertia_numbers_are_the_diagonal_and_six_add_the_products() {
-    let (a, b) = (scratch("payload-three"), scratch("payload-six"));
+    let (a, b) = (scratch!("payload-three"), scratch!("payload-six"));
     let run = |dir: &Path, inertia: &str| {
         let args = ["lift", "--no-mcap", "--no-plots", "--out", dir.to_str().unwrap(), "--payload-inertia", inertia];
         ok(&m16ib(&args));
         std::fs::read_to_string(dir.join("lift.csv")).unwrap()
     };
     assert_eq!(run(&a, "0.1,0.2,0.25"), run(&b, "0.1,0.2,0.25,0,0,0"));
-    let c = scratch("payload-products");
+    let c = scratch!("payload-products");
     assert_ne!(run(&a, "0.1,0.2,0.25"), run(&c, "0.1,0.2,0.25,0.01,-0.02,0.03"));
 }
 
 #[test]
 fn a_non_physical_payload_is_a_warning_and_under_strict_an_error() {
-    let dir = scratch("payload-bad");
+    let dir = scratch!("payload-bad");
     let out = dir.to_str().unwrap();
     let bad = ["--payload-inertia", "0.1,0.2,0.5", "--no-mcap", "--no-plots", "--out", out];
     let o = m16ib(&[&["lift"][..], &bad].concat());
@@ -91,7 +72,7 @@ fn a_non_physical_payload_is_a_warning_and_under_strict_an_error() {
     assert_eq!(warnings.len(), 1);
     assert!(warnings[0].as_str().unwrap().starts_with("payload: inertia violates I_xx + I_yy ≥ I_zz"));
 
-    let strict = scratch("payload-strict");
+    let strict = scratch!("payload-strict");
     let bad = ["--payload-inertia", "0.1,0.2,0.5", "--strict", "--out", strict.to_str().unwrap()];
     let o = m16ib(&[&["lift"][..], &bad].concat());
     assert_eq!(o.status.code(), Some(2));
@@ -117,7 +98,7 @@ fn bad_payload_arguments_are_refused_by_name() {
 
 #[test]
 fn a_urdf_link_that_no_body_has_is_named() {
-    let dir = scratch("payload-urdf-bad");
+    let dir = scratch!("payload-urdf-bad");
     let good = dir.join("good.urdf");
     ok(&m16ib(&["urdf", "-o", good.to_str().unwrap()]));
     // Link 2: I_zz 3 → 3.5 > I_xx + I_yy = 3.2 (xArm6's links 2 and 3 fail MuJoCo's compiler so).
@@ -146,7 +127,7 @@ fn example() -> String {
 
 #[test]
 fn lift_with_the_shipped_file_writes_the_built_in_lift() {
-    let dir = scratch("robot-file-lift");
+    let dir = scratch!("robot-file-lift");
     let (a, b) = (dir.join("builtin"), dir.join("file"));
     let quiet = ["--no-mcap", "--no-plots"];
     ok(&m16ib(&[&["lift", "--out", a.to_str().unwrap()][..], &quiet].concat()));
@@ -176,7 +157,7 @@ fn show_prints_the_parsed_model() {
 
 #[test]
 fn urdf_converts_a_robot_file() {
-    let dir = scratch("robot-file-urdf");
+    let dir = scratch!("robot-file-urdf");
     let file = dir.join("m16ib.urdf");
     ok(&m16ib(&["urdf", "--robot", &example(), "--mass", "2", "-o", file.to_str().unwrap()]));
     let loaded = Robot::from_urdf_file(&file, None, None, Payload::point(0.0).unwrap()).unwrap();
@@ -192,7 +173,7 @@ fn urdf_converts_a_robot_file() {
 #[test]
 fn bad_robot_files_are_refused_naming_file_key_and_joint() {
     let text = std::fs::read_to_string(example()).unwrap();
-    let dir = scratch("robot-file-bad");
+    let dir = scratch!("robot-file-bad");
     let cases: [(&str, String, &str); 7] = [
         ("missing", text.replacen("\"mass\": 25, ", "", 1), "joint 3: `mass`: missing"),
         ("count", text.replacen("\"joints\": [", "\"joints\": [{}, ", 1), "`joints`: expected 6 joints"),

@@ -2,20 +2,8 @@
 //! the documented exit code, never a crash, never garbage with exit 0, and
 //! no output written.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-/// A fresh scratch folder under the target directory.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("hostile").join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use std::path::Path;
+use crate::support::m16ib;
 
 /// Runs `args` with `--out DIR/out` and checks the exit code, that stderr
 /// mentions every needle, and that nothing was written.
@@ -52,7 +40,7 @@ fn write(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> String {
 
 #[test]
 fn hostile_robot_files_exit_2_naming_the_file() {
-    let dir = scratch("robot");
+    let dir = scratch!("robot");
     let n = 20_000;
     let deep = write(&dir, "deep.urdf", format!("<robot name=\"r\">{}{}</robot>", "<a>".repeat(n), "</a>".repeat(n)));
     refused(&dir, &["lift", "--robot", &deep], 2, &["deep.urdf", "nested deeper than 256"]);
@@ -81,7 +69,7 @@ fn hostile_robot_files_exit_2_naming_the_file() {
 
 #[test]
 fn overflowing_arguments_are_refused_by_name() {
-    let dir = scratch("arguments");
+    let dir = scratch!("arguments");
     refused(&dir, &["lift", "--mass", "1e308"], 2, &["--mass 1e308", "1000000] kg"]);
     refused(&dir, &["lift", "--time", "1e308"], 2, &["--time 1e308"]);
     refused(&dir, &["lift", "--height", "1e300"], 2, &["--height 1e300"]);
@@ -92,7 +80,7 @@ fn overflowing_arguments_are_refused_by_name() {
 
 #[test]
 fn a_huge_direction_is_normalised_and_a_zero_one_quoted() {
-    let dir = scratch("direction");
+    let dir = scratch!("direction");
     let out = dir.join("ok");
     let o = m16ib(&["lift", "--direction", "1e200,1e200,0", "--out", out.to_str().unwrap(), "--no-plots", "--no-mcap"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -102,7 +90,7 @@ fn a_huge_direction_is_normalised_and_a_zero_one_quoted() {
 
 #[test]
 fn hostile_trajectories_fail_naming_the_input() {
-    let dir = scratch("trajectories");
+    let dir = scratch!("trajectories");
     let base = dir.join("base");
     let o = m16ib(&["lift", "--out", base.to_str().unwrap(), "--no-plots", "--no-mcap"]);
     assert!(o.status.success());
@@ -126,7 +114,7 @@ fn hostile_trajectories_fail_naming_the_input() {
 
 #[test]
 fn a_limits_file_with_a_key_twice_is_refused() {
-    let dir = scratch("limits");
+    let dir = scratch!("limits");
     let limits = write(
         &dir,
         "limits.json",

@@ -1,21 +1,11 @@
 //! `m16ib ik` and `m16ib lift --config` as a user runs them.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
 use m16ib_core::{Pose, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("ik-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use crate::support::m16ib;
 
 fn stdout(o: &Output) -> String {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -87,7 +77,7 @@ fn ik_prints_every_solution_with_its_configuration() {
 
 #[test]
 fn ik_of_the_report_start_pose_holds_the_lift_branch() {
-    let dir = scratch("report-start");
+    let dir = scratch!("report-start");
     stdout(&m16ib(&["lift", "--no-mcap", "--no-plots", "--out", dir.to_str().unwrap()]));
     let trj = std::fs::read_to_string(dir.join("lift.trj")).unwrap();
     let first: Vec<f64> = trj.lines().nth(1).unwrap().split_whitespace().take(6).map(|x| x.parse().unwrap()).collect();
@@ -102,7 +92,7 @@ fn ik_of_the_report_start_pose_holds_the_lift_branch() {
 
 #[test]
 fn lift_config_picks_the_start_branch() {
-    let dir = scratch("config");
+    let dir = scratch!("config");
     let run = |name: &str, extra: &[&str]| {
         let out = dir.join(name);
         let mut args = vec!["lift", "--no-mcap", "--no-plots", "--out", out.to_str().unwrap()];
@@ -186,7 +176,7 @@ fn ik_exit_codes() {
         Vector3::new(0.0, 0.0, -9.81),
     )
     .unwrap();
-    let file = scratch("ur5").join("ur5.urdf");
+    let file = scratch!("ur5").join("ur5.urdf");
     std::fs::write(&file, m16ib_core::urdf_export::to_urdf_string(&ur5)).unwrap();
     let o = m16ib(&["ik", "--pose", "400,100,300,180,0,0", "--robot", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));

@@ -8,31 +8,12 @@
 //! `M16IB_SOAK=N` kills N runs instead of a few (`M16IB_SOAK=1`: 400).
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use m16ib_core::output::clean_stale;
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-/// A fresh scratch folder under the target directory.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("faults").join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(dir.parent().unwrap()).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn ok(o: &Output) {
-    assert!(o.status.success(), "{:?}: {}", o.status, String::from_utf8_lossy(&o.stderr));
-}
+use crate::support::{m16ib, s, ok};
 
 /// The files under `dir` (relative path → bytes) and m16ib's temporaries there.
 fn snapshot(dir: &Path) -> (BTreeMap<String, Vec<u8>>, Vec<String>) {
@@ -145,11 +126,11 @@ fn a_run_killed_anywhere_leaves_the_old_set_or_the_new_one() {
     let mut outcomes: BTreeMap<String, usize> = BTreeMap::new();
     for (variant, visuals) in [("plots", &[][..]), ("no-plots", &["--no-plots"][..])] {
         // The earlier set and the new one, each from a whole run.
-        let (old_dir, new_dir) = (scratch(&format!("old-{variant}")), scratch(&format!("new-{variant}")));
+        let (old_dir, new_dir) = (scratch_path!(&format!("old-{variant}")), scratch_path!(&format!("new-{variant}")));
         let mut old_args = vec!["lift", "--height", "0.1", "--out", s(&old_dir)];
         old_args.extend(visuals);
         ok(&m16ib(&old_args));
-        let dir = scratch(&format!("killed-{variant}"));
+        let dir = scratch_path!(&format!("killed-{variant}"));
         let mut new_args = vec!["lift", "--out", s(&dir)];
         new_args.extend(visuals);
         let mut reference_args = vec!["lift", "--out", s(&new_dir)];
@@ -236,10 +217,10 @@ fn a_run_killed_at_each_step_of_its_commit_leaves_the_old_set_or_the_new_one() {
     let variants: &[(&str, &[&str])] =
         if soak { &[("plots", &[]), ("no-plots", &["--no-plots"])] } else { &[("no-plots", &["--no-plots"])] };
     for (variant, visuals) in variants {
-        let (old_dir, new_dir) = (scratch(&format!("strace-old-{variant}")), scratch(&format!("strace-new-{variant}")));
+        let (old_dir, new_dir) = (scratch_path!(&format!("strace-old-{variant}")), scratch_path!(&format!("strace-new-{variant}")));
         ok(&m16ib(&[&["lift", "--height", "0.1", "--out", s(&old_dir)], *visuals].concat()));
         ok(&m16ib(&[&["lift", "--out", s(&new_dir)], *visuals].concat()));
-        let dir = scratch(&format!("strace-{variant}"));
+        let dir = scratch_path!(&format!("strace-{variant}"));
         let next_run = [&["lift", "--out", s(&dir)], *visuals].concat();
         let sets = Sets { old: snapshot(&old_dir).0, new: snapshot(&new_dir).0, next_run: next_run.clone() };
         for call in ["linkat", "rename", "unlink", "fsync"] {
@@ -271,10 +252,10 @@ fn a_run_killed_at_each_step_of_its_commit_leaves_the_old_set_or_the_new_one() {
 #[cfg(unix)]
 #[test]
 fn a_file_size_limit_is_a_clean_error_with_the_old_set_kept() {
-    let dir = scratch("ulimit");
+    let dir = scratch_path!("ulimit");
     ok(&m16ib(&["lift", "--height", "0.1", "--out", s(&dir)]));
     let (old, _) = snapshot(&dir);
-    let fresh = scratch("ulimit-fresh");
+    let fresh = scratch_path!("ulimit-fresh");
     for out in [&dir, &fresh] {
         // 256 blocks (128 KiB in sh's 512-byte blocks, 256 KiB in bash's): the .trj and the
         // .csv fit, the .mcap (about 300 KiB) does not.
@@ -297,7 +278,7 @@ fn a_file_size_limit_is_a_clean_error_with_the_old_set_kept() {
 
 #[test]
 fn something_else_in_an_outputs_place_is_refused_before_anything_changes() {
-    let dir = scratch("in-the-way");
+    let dir = scratch_path!("in-the-way");
     ok(&m16ib(&["lift", "--height", "0.1", "--no-mcap", "--out", s(&dir)]));
     let (old, _) = snapshot(&dir);
     // An earlier run left a folder where lift.mcap goes.
@@ -329,16 +310,16 @@ fn a_stem_as_long_as_its_outputs_allow_is_not_too_long_for_the_temporaries() {
     // Before, `.STEM.csv.PID.tmp` failed with a 251-character stem although STEM.csv
     // (255 bytes) fits. The stem here is as long as the longest output name allows
     // (251 when STEM.csv is the only one).
-    let input = scratch("long-stem-input");
+    let input = scratch_path!("long-stem-input");
     ok(&m16ib(&["lift", "--no-mcap", "--no-plots", "--out", s(&input)]));
-    let probe = scratch("long-stem-probe");
+    let probe = scratch_path!("long-stem-probe");
     ok(&m16ib(&["dynamics", "--trj", s(&input.join("lift.trj")), "--no-mcap", "--no-plots", "--out", s(&probe)]));
     let longest_suffix = snapshot(&probe).0.keys().map(|n| n.len() - "lift".len()).max().unwrap();
     let stem = "s".repeat(255 - longest_suffix);
     eprintln!("a {}-character stem", stem.len());
     let trj = input.join(format!("{stem}.trj"));
     std::fs::rename(input.join("lift.trj"), &trj).unwrap();
-    let out = scratch("long-stem");
+    let out = scratch_path!("long-stem");
     ok(&m16ib(&["dynamics", "--trj", s(&trj), "--no-mcap", "--no-plots", "--out", s(&out)]));
     let (files, temps) = snapshot(&out);
     assert!(files.contains_key(&format!("{stem}.csv")), "{:?}", files.keys());

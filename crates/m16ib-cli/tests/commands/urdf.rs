@@ -1,30 +1,14 @@
 //! `m16ib urdf` and `m16ib lift --robot FILE.urdf` as a user runs them.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
 use m16ib_core::{Payload, Robot};
 use nalgebra::Vector6;
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-/// A fresh scratch folder under the target directory.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn ok(o: &Output) {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-}
+use crate::support::{m16ib, ok, numbers};
 
 #[test]
 fn urdf_writes_a_file_that_loads_back_as_the_built_in_model() {
-    let dir = scratch("urdf-export");
+    let dir = scratch!("urdf-export");
     let file = dir.join("m16ib.urdf");
     ok(&m16ib(&["urdf", "--mass", "2", "-o", file.to_str().unwrap()]));
     let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
@@ -44,13 +28,9 @@ fn urdf_writes_a_file_that_loads_back_as_the_built_in_model() {
     }
 }
 
-fn numbers(csv: &str) -> Vec<Vec<f64>> {
-    csv.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect()
-}
-
 #[test]
 fn lift_with_the_exported_urdf_gives_the_built_in_lift() {
-    let dir = scratch("urdf-lift");
+    let dir = scratch!("urdf-lift");
     let file = dir.join("bare.urdf");
     ok(&m16ib(&["urdf", "-o", file.to_str().unwrap()]));
     let (a, b) = (dir.join("builtin"), dir.join("urdf"));
@@ -88,7 +68,7 @@ fn refused(args: &[&str], needles: &[&str]) {
 
 #[test]
 fn a_bad_robot_file_is_refused_naming_it() {
-    let dir = scratch("urdf-bad");
+    let dir = scratch!("urdf-bad");
     let out = dir.join("out");
     let out_s = out.to_str().unwrap();
     let write = |name: &str, text: &str| {
@@ -138,7 +118,7 @@ fn m16ib_checks_testdata(name: &str) -> Option<String> {
 
 #[test]
 fn dynamics_with_the_exported_robot_gives_the_built_in_torques() {
-    let dir = scratch("urdf-dynamics");
+    let dir = scratch!("urdf-dynamics");
     let file = dir.join("m16ib.urdf");
     ok(&m16ib(&["urdf", "-o", file.to_str().unwrap()]));
     let lifted = dir.join("lift");
@@ -185,7 +165,7 @@ fn dynamics_with_the_exported_robot_gives_the_built_in_torques() {
 
 #[test]
 fn robot_m16ib_names_the_built_in_preset() {
-    let dir = scratch("urdf-preset");
+    let dir = scratch!("urdf-preset");
     let (a, b) = (dir.join("default"), dir.join("named"));
     ok(&m16ib(&["lift", "--no-mcap", "--no-plots", "--out", a.to_str().unwrap()]));
     let o = m16ib(&["lift", "--robot", "m16ib", "--no-mcap", "--no-plots", "--out", b.to_str().unwrap()]);
@@ -203,7 +183,7 @@ fn robot_m16ib_names_the_built_in_preset() {
 
 #[test]
 fn base_and_tip_links_pick_the_chain_of_a_file_with_several_tips() {
-    let dir = scratch("urdf-tips");
+    let dir = scratch!("urdf-tips");
     // The exported arm with its flange renamed and a camera beside it on link 6:
     // two leaves behind six joints, neither called tool0.
     let xml = m16ib_core::urdf_export::to_urdf_string(&Robot::m16ib(0.0)).replace("\"tool0\"", "\"flange\"").replace(

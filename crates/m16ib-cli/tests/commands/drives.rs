@@ -2,29 +2,10 @@
 //! drives file on the report's lift, the motor columns and figures, the
 //! duty cycle, limits under `--strict`, and bad drives files.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use crate::support::{m16ib, s, json};
 
 const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/drives-m16ib-illustrative.json");
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("drives-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
 
 fn columns(csv: &Path, from: usize) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(csv).unwrap();
@@ -33,7 +14,7 @@ fn columns(csv: &Path, from: usize) -> Vec<Vec<f64>> {
 
 #[test]
 fn the_lift_with_the_example_drives_sizes_every_motor() {
-    let dir = scratch("lift");
+    let dir = scratch!("lift");
     let out = dir.join("out");
     let o = m16ib(&["lift", "--drives", EXAMPLE, "--dwell", "5", "--no-mcap", "--no-plots", "--out", s(&out)]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -68,7 +49,7 @@ fn the_lift_with_the_example_drives_sizes_every_motor() {
 
 #[test]
 fn every_run_writes_its_summary_json_with_or_without_drives() {
-    let dir = scratch("plain");
+    let dir = scratch!("plain");
     let out = dir.join("out");
     let o = m16ib(&["lift", "--no-mcap", "--no-plots", "--out", s(&out)]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -104,7 +85,7 @@ fn every_run_writes_its_summary_json_with_or_without_drives() {
 
 #[test]
 fn motor_limits_exceeded_are_listed_and_strict_exits_3() {
-    let dir = scratch("strict");
+    let dir = scratch!("strict");
     let tight = dir.join("tight.json");
     std::fs::write(
         &tight,
@@ -128,7 +109,7 @@ fn motor_limits_exceeded_are_listed_and_strict_exits_3() {
 
 #[test]
 fn bad_drives_files_are_refused_by_key_joint_and_line_and_nothing_is_written() {
-    let dir = scratch("bad");
+    let dir = scratch!("bad");
     for (i, (text, needles)) in [
         ("{ \"gear_ratio\": [100, 100, 100, 100, 100] }", vec![":1:", "`gear_ratio`", "found 5"]),
         (
@@ -167,7 +148,7 @@ fn bad_drives_files_are_refused_by_key_joint_and_line_and_nothing_is_written() {
 
 #[test]
 fn simulate_with_drives_follows_the_plan_with_the_rotors_on_board() {
-    let dir = scratch("sim");
+    let dir = scratch!("sim");
     let plan_dir = dir.join("plan");
     let o = m16ib(&["lift", "--no-mcap", "--no-plots", "--out", s(&plan_dir)]);
     assert!(o.status.success());
@@ -198,7 +179,7 @@ fn simulate_with_drives_follows_the_plan_with_the_rotors_on_board() {
 
 #[test]
 fn with_drives_the_figures_include_the_motors_operating_points() {
-    let dir = scratch("fig");
+    let dir = scratch!("fig");
     let out = dir.join("out");
     let o = m16ib(&["lift", "--drives", EXAMPLE, "--no-mcap", "--out", s(&out)]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -212,7 +193,7 @@ fn with_drives_the_figures_include_the_motors_operating_points() {
 
 #[test]
 fn with_drives_the_mcap_has_a_motors_channel_with_the_csv_s_figures() {
-    let dir = scratch("mcap");
+    let dir = scratch!("mcap");
     let out = dir.join("out");
     let o = m16ib(&["lift", "--drives", EXAMPLE, "--no-plots", "--out", s(&out)]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -1,33 +1,13 @@
 //! `m16ib retime` and `m16ib lift --time min` as a user runs them.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("retime-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use crate::support::{m16ib, s, json};
 
 const LIMITS: &str =
     r#"{ "acceleration_deg_s2": [200, 200, 200, 400, 400, 600], "torque_nm": [100, 300, 80, 20, 20, 10] }"#;
 
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 #[test]
 fn retime_writes_the_fastest_motion_along_the_lift_s_path() {
-    let dir = scratch("lift");
+    let dir = scratch!("lift");
     let plan = dir.join("plan");
     assert!(m16ib(&["lift", "--no-mcap", "--no-plots", "--out", s(&plan)]).status.success());
     let limits = dir.join("limits.json");
@@ -77,7 +57,7 @@ fn retime_writes_the_fastest_motion_along_the_lift_s_path() {
 
 #[test]
 fn lift_time_min_finds_the_shortest_cycloid_and_names_what_binds() {
-    let dir = scratch("min");
+    let dir = scratch!("min");
     let limits = dir.join("limits.json");
     std::fs::write(&limits, LIMITS).unwrap();
     let out = dir.join("out");
@@ -103,7 +83,7 @@ fn lift_time_min_finds_the_shortest_cycloid_and_names_what_binds() {
 
 #[test]
 fn retime_refuses_a_path_that_stands_still_and_impossible_limits() {
-    let dir = scratch("bad");
+    let dir = scratch!("bad");
     let trj = dir.join("still.trj");
     std::fs::write(
         &trj,
@@ -128,7 +108,7 @@ fn retime_refuses_a_path_that_stands_still_and_impossible_limits() {
 
 #[test]
 fn lift_profile_optimal_retimes_the_exact_line() {
-    let dir = scratch("optimal");
+    let dir = scratch!("optimal");
     let limits = dir.join("limits.json");
     std::fs::write(&limits, LIMITS).unwrap();
     let out = dir.join("out");

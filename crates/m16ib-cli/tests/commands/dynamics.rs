@@ -1,23 +1,8 @@
 //! `m16ib dynamics` and the limits verdict (`--limits`, `--strict`) as a user runs them.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-/// A fresh scratch folder under the target directory.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("dyn-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+use std::process::Output;
+use crate::support::{m16ib, s};
 
 /// `m16ib lift` into `dir` (the report's job), returning dir.
 fn lifted(dir: PathBuf) -> PathBuf {
@@ -38,7 +23,7 @@ fn stdout(o: &Output) -> String {
 
 #[test]
 fn torques_of_the_lifts_trj_match_the_lifts_exact_rate_torques() {
-    let base = scratch("trj");
+    let base = scratch!("trj");
     let lift_dir = lifted(base.join("lift"));
     let out = base.join("dyn");
     let o = m16ib(&["dynamics", "--trj", s(&lift_dir.join("lift.trj")), "--out", s(&out)]);
@@ -79,7 +64,7 @@ fn torques_of_the_lifts_trj_match_the_lifts_exact_rate_torques() {
 
 #[test]
 fn the_lifts_csv_with_its_own_rates_gives_its_torques_exactly() {
-    let base = scratch("csv");
+    let base = scratch!("csv");
     let lift_dir = lifted(base.join("lift"));
     let out = base.join("dyn");
     let o = m16ib(&["dynamics", "--trj", s(&lift_dir.join("lift.csv")), "--rates", "file", "--out", s(&out)]);
@@ -89,7 +74,7 @@ fn the_lifts_csv_with_its_own_rates_gives_its_torques_exactly() {
 
 /// Runs `dynamics` on a file holding `content` and checks the refusal.
 fn refused(name: &str, file: &str, content: &str, extra: &[&str], code: i32, mention: &str) {
-    let base = scratch(name);
+    let base = scratch!(name);
     let input = base.join(file);
     std::fs::write(&input, content).unwrap();
     let out = base.join("out");
@@ -166,7 +151,7 @@ fn malformed_trajectory_files_are_refused_with_file_and_line_and_no_output() {
 
 #[test]
 fn a_missing_file_is_refused_without_output() {
-    let base = scratch("missing");
+    let base = scratch!("missing");
     let out = base.join("out");
     let missing = base.join("nowhere.trj");
     let o = m16ib(&["dynamics", "--trj", s(&missing), "--out", s(&out)]);
@@ -178,7 +163,7 @@ fn a_missing_file_is_refused_without_output() {
 
 #[test]
 fn the_output_never_replaces_its_input() {
-    let base = scratch("same");
+    let base = scratch!("same");
     let lift_dir = lifted(base.join("lift"));
     let before = std::fs::read(lift_dir.join("lift.csv")).unwrap();
     let o = m16ib(&["dynamics", "--trj", s(&lift_dir.join("lift.csv")), "--out", s(&lift_dir)]);
@@ -195,7 +180,7 @@ fn limits_file(dir: &Path, json: &str) -> PathBuf {
 
 #[test]
 fn exceeded_limits_are_listed_and_strict_makes_the_exit_code_3() {
-    let base = scratch("limits");
+    let base = scratch!("limits");
     let lift_dir = lifted(base.join("lift"));
     let trj = lift_dir.join("lift.trj");
     // Joint 2 carries ≈ 245 N·m; joint 2's peak speed is ≈ 5.96 °/s.
@@ -237,7 +222,7 @@ fn exceeded_limits_are_listed_and_strict_makes_the_exit_code_3() {
 
 #[test]
 fn lift_takes_the_same_limits_and_strict() {
-    let base = scratch("lift-limits");
+    let base = scratch!("lift-limits");
     let lim = limits_file(&base, r#"{"torque_nm": [null, 200, null, null, null, null]}"#);
     let out = base.join("out");
     let o = m16ib(&["lift", "--out", s(&out), "--limits", s(&lim), "--strict"]);
@@ -250,7 +235,7 @@ fn lift_takes_the_same_limits_and_strict() {
 
 #[test]
 fn a_bad_limits_file_is_refused_by_key_before_anything_is_written() {
-    let base = scratch("bad-limits");
+    let base = scratch!("bad-limits");
     let lift_dir = lifted(base.join("lift"));
     for (json, mention) in [
         ("{\n  \"torque\": [1, 2, 3, 4, 5, 6]\n}", "limits.json:2: unknown key `torque`"),

@@ -4,24 +4,10 @@
 //! bad SPECs refused before anything is written, and Ctrl-C leaving no file.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
+use crate::support::{m16ib, s, json};
 
 const DRIVES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/drives-m16ib-illustrative.json");
-
-fn m16ib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_m16ib")).args(args).output().expect("run m16ib")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("sweep-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 fn limits(dir: &Path) -> PathBuf {
     let p = dir.join("limits.json");
@@ -65,10 +51,6 @@ fn num(header: &[String], row: &[String], name: &str) -> f64 {
     field(header, row, name).parse().unwrap_or_else(|_| panic!("{name}: {:?}", field(header, row, name)))
 }
 
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 /// √(∫τ_i² dt / T) by the trapezoid rule from lift.csv's t and tau columns, written out here.
 fn rms_from_csv(csv: &Path, joint: usize) -> f64 {
     let text = std::fs::read_to_string(csv).unwrap();
@@ -92,7 +74,7 @@ fn rms_from_csv(csv: &Path, joint: usize) -> f64 {
 
 #[test]
 fn every_row_is_lift_at_that_point_bit_for_bit() {
-    let dir = scratch("rows");
+    let dir = scratch!("rows");
     let lim = limits(&dir);
     let out = dir.join("out");
     let o = m16ib(&[
@@ -196,7 +178,7 @@ fn every_row_is_lift_at_that_point_bit_for_bit() {
 
 #[test]
 fn min_time_rows_are_lift_time_min() {
-    let dir = scratch("min");
+    let dir = scratch!("min");
     let lim = limits(&dir);
     let out = dir.join("out");
     let o =
@@ -235,7 +217,7 @@ fn min_time_rows_are_lift_time_min() {
 
 #[test]
 fn the_rows_do_not_depend_on_the_threads() {
-    let dir = scratch("jobs");
+    let dir = scratch!("jobs");
     let run = |jobs: &str| {
         let out = dir.join(format!("j{jobs}"));
         let o = m16ib(&[
@@ -272,7 +254,7 @@ fn the_rows_do_not_depend_on_the_threads() {
 
 #[test]
 fn bad_specs_exit_2_and_write_nothing() {
-    let dir = scratch("bad");
+    let dir = scratch!("bad");
     for (args, says) in [
         (["--mass", "1:2:0", "--height", "0.2", "--time", "10"], "invalid --mass 1:2:0"),
         (["--mass", "1:0:1", "--height", "0.2", "--time", "10"], "invalid --mass"),
@@ -295,7 +277,7 @@ fn bad_specs_exit_2_and_write_nothing() {
 
 #[test]
 fn ctrl_c_stops_the_sweep_and_leaves_no_file() {
-    let dir = scratch("interrupt");
+    let dir = scratch!("interrupt");
     let out = dir.join("out");
     let child = Command::new(env!("CARGO_BIN_EXE_m16ib"))
         .args(["sweep", "--mass", "0:100:0.005", "--height", "0.2", "--time", "10", "--jobs", "2", "--out", s(&out)])
