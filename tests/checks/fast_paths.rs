@@ -102,8 +102,11 @@ fn batch_rnea_names_a_mismatched_argument() {
 /// one-state recursion, on the plain (unfused) arithmetic that any processor runs.
 #[test]
 fn simd_lanes_equal_the_one_state_recursion() {
-    use m16ib_core::rnea_fast::{rnea_generic, Lanes};
-    fn check<const N: usize>(robot: &Robot, rng: &mut Rng) {
+    use m16ib_core::rnea_fast::{rnea_generic, Lanes, Real};
+    fn check<const N: usize>(robot: &Robot, rng: &mut Rng)
+    where
+        Lanes<N>: Real,
+    {
         let mut draw =
             |a: f64| -> [Lanes<N>; 6] { std::array::from_fn(|_| Lanes(std::array::from_fn(|_| rng.range(-a, a)))) };
         let (mut q, qd, qdd) = (draw(7.0), draw(3.0), draw(10.0));

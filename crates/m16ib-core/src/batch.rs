@@ -14,7 +14,7 @@ use nalgebra::Vector6;
 
 use crate::consts::NJ;
 use crate::error::{Error, Result};
-use crate::rnea_fast::{fused, Lanes};
+use crate::rnea_fast::{fused, Lanes, Real};
 use crate::robot::Robot;
 
 /// Below this many states one thread does all the work (a thread costs tens of µs).
@@ -240,7 +240,10 @@ fn blocks_simd<const N: usize, const F: bool, const COEFF: bool>(
     qd: &[f64],
     qdd: &[f64],
     tau: &mut [f64],
-) -> usize {
+) -> usize
+where
+    Lanes<N, F>: Real,
+{
     // Joint j of the block's state l sits at x[l·6 + j].
     let soa =
         |x: &[f64]| -> [Lanes<N, F>; NJ] { std::array::from_fn(|j| Lanes(std::array::from_fn(|l| x[l * NJ + j]))) };

@@ -74,95 +74,118 @@ impl Real for f64 {
 /// multiply–add per lane: only for code compiled with the `fma` target feature
 /// (elsewhere it would call the C library's `fma`, correct but slow), as
 /// [`crate::batch`] and [`Robot::rnea`](crate::Robot::rnea) do after checking the processor.
+///
+/// The widths in use (1, 2, 4, 8) implement [`Real`], each operation written out
+/// lane by lane rather than as a loop over `N`: the same arithmetic, but a
+/// recursion inlined for several states then holds no loops for the optimiser to
+/// rotate, unroll and split (with loops, the batch's kernels took most of the
+/// crate's compile time).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lanes<const N: usize, const FUSED: bool = false>(pub [f64; N]);
 
-macro_rules! lanes_op {
-    ($tr:ident, $f:ident, $op:tt, $tra:ident, $fa:ident) => {
-        impl<const N: usize, const F: bool> $tr for Lanes<N, F> {
+/// [`Real`] and its operators for `Lanes<$n, F>`, lane by lane: `$i` lists the lanes.
+macro_rules! lanes {
+    ($n:literal: $($i:literal)+) => {
+        impl<const F: bool> Add for Lanes<$n, F> {
             type Output = Self;
             #[inline(always)]
-            fn $f(self, o: Self) -> Self {
-                Lanes(std::array::from_fn(|i| self.0[i] $op o.0[i]))
+            fn add(self, o: Self) -> Self {
+                Lanes([$(self.0[$i] + o.0[$i]),+])
             }
         }
-        impl<const N: usize, const F: bool> $tra for Lanes<N, F> {
+        impl<const F: bool> Sub for Lanes<$n, F> {
+            type Output = Self;
             #[inline(always)]
-            fn $fa(&mut self, o: Self) {
-                *self = *self $op o;
+            fn sub(self, o: Self) -> Self {
+                Lanes([$(self.0[$i] - o.0[$i]),+])
+            }
+        }
+        impl<const F: bool> Mul for Lanes<$n, F> {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, o: Self) -> Self {
+                Lanes([$(self.0[$i] * o.0[$i]),+])
+            }
+        }
+        impl<const F: bool> Neg for Lanes<$n, F> {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                Lanes([$(-self.0[$i]),+])
+            }
+        }
+        impl<const F: bool> AddAssign for Lanes<$n, F> {
+            #[inline(always)]
+            fn add_assign(&mut self, o: Self) {
+                *self = *self + o;
+            }
+        }
+        impl<const F: bool> SubAssign for Lanes<$n, F> {
+            #[inline(always)]
+            fn sub_assign(&mut self, o: Self) {
+                *self = *self - o;
+            }
+        }
+        impl<const F: bool> Real for Lanes<$n, F> {
+            #[inline(always)]
+            fn splat(x: f64) -> Self {
+                Lanes([$({ let _ = $i; x }),+])
+            }
+            #[inline(always)]
+            fn sin_cos6(q: &[Self; NJ]) -> ([Self; NJ], [Self; NJ]) {
+                lanes_sin_cos6::<$n, F>(q)
+            }
+            #[inline(always)]
+            fn mul_add(a: Self, b: Self, c: Self) -> Self {
+                if F {
+                    Lanes([$(a.0[$i].mul_add(b.0[$i], c.0[$i])),+])
+                } else {
+                    a * b + c
+                }
+            }
+            #[inline(always)]
+            fn mul_sub(a: Self, b: Self, c: Self) -> Self {
+                if F {
+                    Lanes([$(a.0[$i].mul_add(b.0[$i], -c.0[$i])),+])
+                } else {
+                    a * b - c
+                }
             }
         }
     };
 }
-lanes_op!(Add, add, +, AddAssign, add_assign);
-lanes_op!(Sub, sub, -, SubAssign, sub_assign);
+lanes!(1: 0);
+lanes!(2: 0 1);
+lanes!(4: 0 1 2 3);
+lanes!(8: 0 1 2 3 4 5 6 7);
 
-impl<const N: usize, const F: bool> Mul for Lanes<N, F> {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        Lanes(std::array::from_fn(|i| self.0[i] * o.0[i]))
+/// [`Real::sin_cos6`] of `N` states: per state, the same rule as [`trig::sin_cos6`].
+#[inline(always)]
+fn lanes_sin_cos6<const N: usize, const F: bool>(q: &[Lanes<N, F>; NJ]) -> ([Lanes<N, F>; NJ], [Lanes<N, F>; NJ]) {
+    if N == 1 {
+        // One state: the six joints side by side, as for `f64`.
+        let q1 = q.map(|x| x.0[0]);
+        let (s, c) = if F { trig::sin_cos6_fused(&q1) } else { trig::sin_cos6(&q1) };
+        return (s.map(|x| Lanes([x; N])), c.map(|x| Lanes([x; N])));
     }
-}
-
-impl<const N: usize, const F: bool> Neg for Lanes<N, F> {
-    type Output = Self;
-    #[inline(always)]
-    fn neg(self) -> Self {
-        Lanes(self.0.map(|x| -x))
-    }
-}
-
-impl<const N: usize, const F: bool> Real for Lanes<N, F> {
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        Lanes([x; N])
-    }
-    #[inline(always)]
-    fn sin_cos6(q: &[Self; NJ]) -> ([Self; NJ], [Self; NJ]) {
-        if N == 1 {
-            // One state: the six joints side by side, as for `f64`.
-            let q1 = q.map(|x| x.0[0]);
-            let (s, c) = if F { trig::sin_cos6_fused(&q1) } else { trig::sin_cos6(&q1) };
-            return (s.map(|x| Lanes([x; N])), c.map(|x| Lanes([x; N])));
+    let k = |j: usize| trig::kernel_n_with::<N, F>(&q[j].0);
+    let sc = [k(0), k(1), k(2), k(3), k(4), k(5)];
+    let (mut s, mut c) = (sc.map(|(s, _)| Lanes(s)), sc.map(|(_, c)| Lanes(c)));
+    // The test runs on all lanes at once, without a branch per lane.
+    let mut far = [false; N];
+    for qj in q {
+        for (f, x) in far.iter_mut().zip(&qj.0) {
+            *f |= (x.abs() >= trig::KERNEL_LIMIT) | x.is_nan();
         }
-        let (mut s, mut c) = ([Lanes([0.0; N]); NJ], [Lanes([0.0; N]); NJ]);
-        for j in 0..NJ {
-            (s[j].0, c[j].0) = trig::kernel_n_with::<N, F>(&q[j].0);
-        }
-        // Per state, the same rule as `trig::sin_cos6`; the test runs on all
-        // lanes at once, without a branch per lane.
-        let mut far = [false; N];
-        for qj in q {
-            for (f, x) in far.iter_mut().zip(&qj.0) {
-                *f |= (x.abs() >= trig::KERNEL_LIMIT) | x.is_nan();
+    }
+    if far.iter().fold(false, |a, &b| a | b) {
+        for l in (0..N).filter(|&l| far[l]) {
+            for j in 0..NJ {
+                (s[j].0[l], c[j].0[l]) = q[j].0[l].sin_cos();
             }
         }
-        if far.iter().fold(false, |a, &b| a | b) {
-            for l in (0..N).filter(|&l| far[l]) {
-                for j in 0..NJ {
-                    (s[j].0[l], c[j].0[l]) = q[j].0[l].sin_cos();
-                }
-            }
-        }
-        (s, c)
     }
-    #[inline(always)]
-    fn mul_add(a: Self, b: Self, c: Self) -> Self {
-        if F {
-            Lanes(std::array::from_fn(|i| a.0[i].mul_add(b.0[i], c.0[i])))
-        } else {
-            a * b + c
-        }
-    }
-    #[inline(always)]
-    fn mul_sub(a: Self, b: Self, c: Self) -> Self {
-        if F {
-            Lanes(std::array::from_fn(|i| a.0[i].mul_add(b.0[i], -c.0[i])))
-        } else {
-            a * b - c
-        }
-    }
+    (s, c)
 }
 
 /// A 3-vector of [`Real`]s.
@@ -239,21 +262,36 @@ fn twist_mul<T: Real>(tw: Twist, v: V3<T>, transpose: bool) -> V3<T> {
     }
 }
 
-/// Σ x·y over the terms that are on, the later ones by [`Real::mul_add`]; the
-/// flags are constants after inlining, so the structurally zero products are
-/// never computed.
+/// The running sum `acc` with the term (on, x, y): x·y added by
+/// [`Real::mul_add`] when the term is on (x·y alone for the first term on).
+/// The flags are constants after inlining, so the structurally zero products
+/// are never computed.
 #[inline(always)]
-fn sum_of_products<T: Real, const K: usize>(terms: [(bool, T, T); K]) -> T {
-    let mut acc: Option<T> = None;
-    for (on, x, y) in terms {
-        if on {
-            acc = Some(match acc {
-                None => x * y,
-                Some(a) => T::mul_add(x, y, a),
-            });
-        }
+fn plus_product<T: Real>(acc: Option<T>, (on, x, y): (bool, T, T)) -> Option<T> {
+    match (on, acc) {
+        (false, a) => a,
+        (true, None) => Some(x * y),
+        (true, Some(a)) => Some(T::mul_add(x, y, a)),
     }
-    acc.unwrap_or(T::splat(0.0))
+}
+
+/// Σ x·y over the two terms that are on, in order ([`plus_product`]).
+#[inline(always)]
+fn sum_of_2<T: Real>(a: (bool, T, T), b: (bool, T, T)) -> T {
+    plus_product(plus_product(None, a), b).unwrap_or(T::splat(0.0))
+}
+
+/// Σ x·y over the three terms that are on, in order ([`plus_product`]).
+#[inline(always)]
+fn sum_of_3<T: Real>(a: (bool, T, T), b: (bool, T, T), c: (bool, T, T)) -> T {
+    plus_product(plus_product(plus_product(None, a), b), c).unwrap_or(T::splat(0.0))
+}
+
+/// Six zeros.
+#[inline(always)]
+fn zeros<T: Real>() -> [T; NJ] {
+    let z = T::splat(0.0);
+    [z, z, z, z, z, z]
 }
 
 /// a × b for b with non-zero components `m` only (the others exactly zero);
@@ -262,9 +300,9 @@ fn sum_of_products<T: Real, const K: usize>(terms: [(bool, T, T); K]) -> T {
 fn cross_m<T: Real>(m: u32, a: V3<T>, b: V3<T>) -> V3<T> {
     let (bx, by, bz) = (m & 1 != 0, m & 2 != 0, m & 4 != 0);
     V3::new(
-        sum_of_products([(by, -a.z, b.y), (bz, a.y, b.z)]),
-        sum_of_products([(bz, -a.x, b.z), (bx, a.z, b.x)]),
-        sum_of_products([(bx, -a.y, b.x), (by, a.x, b.y)]),
+        sum_of_2((by, -a.z, b.y), (bz, a.y, b.z)),
+        sum_of_2((bz, -a.x, b.z), (bx, a.z, b.x)),
+        sum_of_2((bx, -a.y, b.x), (by, a.x, b.y)),
     )
 }
 
@@ -310,9 +348,9 @@ fn i_o_mul<const C: Code, T: Real>(b: &Body, v: V3<T>) -> V3<T> {
     let i = |r: usize, c: usize| T::splat(b.i_o[r][c]);
     let (xy, xz, yz) = (m & 1 != 0, m & 2 != 0, m & 4 != 0);
     V3::new(
-        sum_of_products([(xz, i(0, 2), v.z), (xy, i(0, 1), v.y), (true, i(0, 0), v.x)]),
-        sum_of_products([(yz, i(1, 2), v.z), (xy, i(1, 0), v.x), (true, i(1, 1), v.y)]),
-        sum_of_products([(yz, i(2, 1), v.y), (xz, i(2, 0), v.x), (true, i(2, 2), v.z)]),
+        sum_of_3((xz, i(0, 2), v.z), (xy, i(0, 1), v.y), (true, i(0, 0), v.x)),
+        sum_of_3((yz, i(1, 2), v.z), (xy, i(1, 0), v.x), (true, i(1, 1), v.y)),
+        sum_of_3((yz, i(2, 1), v.y), (xz, i(2, 0), v.x), (true, i(2, 2), v.z)),
     )
 }
 
@@ -381,7 +419,7 @@ pub fn rnea_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], qd: &[T; NJ], qdd: &[
 #[inline(always)]
 pub fn rnea_coefficients_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], d1: &[T; NJ], d2: &[T; NJ]) -> [[T; NJ]; 3] {
     let sc = sin_cos(q);
-    let zero = [T::splat(0.0); NJ];
+    let zero = zeros();
     [
         rnea_sc::<true, T>(c, &sc, &zero, &zero),
         rnea_sc::<true, T>(c, &sc, &zero, d1),
@@ -407,7 +445,7 @@ fn rnea_sc<const AT_REST: bool, T: Real>(c: &ChainBodies, sc: &[(T, T); NJ], qd:
 #[inline(always)]
 fn sin_cos<T: Real>(q: &[T; NJ]) -> [(T, T); NJ] {
     let (sin, cos) = T::sin_cos6(q);
-    std::array::from_fn(|i| (sin[i], cos[i]))
+    [(sin[0], cos[0]), (sin[1], cos[1]), (sin[2], cos[2]), (sin[3], cos[3]), (sin[4], cos[4]), (sin[5], cos[5])]
 }
 
 #[inline(always)]
@@ -434,7 +472,7 @@ fn rnea_with<
     let o4 = o3.next::<T4, false, AT_REST>(&b[3], sc[3], qd[3], qdd[3]);
     let o5 = o4.next::<T5, false, AT_REST>(&b[4], sc[4], qd[4], qdd[4]);
     let o6 = o5.next::<T6, false, AT_REST>(&b[5], sc[5], qd[5], qdd[5]);
-    let mut tau = [T::splat(0.0); NJ];
+    let mut tau = zeros();
     let z = V3::zero();
     let (f, n) = o6.inward::<T6, true, AT_REST>(&b[5], sc[5], z, z, &mut tau[5]);
     let (f, n) = o5.inward::<T5, false, AT_REST>(&b[4], sc[4], f, n, &mut tau[4]);
