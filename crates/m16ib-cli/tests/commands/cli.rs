@@ -1,8 +1,8 @@
 //! The `m16ib` binary as a user runs it.
 
+use crate::support::m16ib;
 use std::path::Path;
 use std::process::Command;
-use crate::support::m16ib;
 
 #[test]
 fn lift_writes_trj_and_csv_and_a_summary() {

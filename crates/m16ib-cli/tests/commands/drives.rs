@@ -2,8 +2,8 @@
 //! drives file on the report's lift, the motor columns and figures, the
 //! duty cycle, limits under `--strict`, and bad drives files.
 
+use crate::support::{json, m16ib, s};
 use std::path::Path;
-use crate::support::{m16ib, s, json};
 
 const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/drives-m16ib-illustrative.json");
 

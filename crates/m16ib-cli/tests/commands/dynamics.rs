@@ -1,8 +1,8 @@
 //! `m16ib dynamics` and the limits verdict (`--limits`, `--strict`) as a user runs them.
 
+use crate::support::{m16ib, s};
 use std::path::{Path, PathBuf};
 use std::process::Output;
-use crate::support::{m16ib, s};
 
 /// `m16ib lift` into `dir` (the report's job), returning dir.
 fn lifted(dir: PathBuf) -> PathBuf {

@@ -12,8 +12,8 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use crate::support::{m16ib, ok, s};
 use m16ib_core::output::clean_stale;
-use crate::support::{m16ib, s, ok};
 
 /// The files under `dir` (relative path → bytes) and m16ib's temporaries there.
 fn snapshot(dir: &Path) -> (BTreeMap<String, Vec<u8>>, Vec<String>) {
@@ -217,7 +217,8 @@ fn a_run_killed_at_each_step_of_its_commit_leaves_the_old_set_or_the_new_one() {
     let variants: &[(&str, &[&str])] =
         if soak { &[("plots", &[]), ("no-plots", &["--no-plots"])] } else { &[("no-plots", &["--no-plots"])] };
     for (variant, visuals) in variants {
-        let (old_dir, new_dir) = (scratch_path!(&format!("strace-old-{variant}")), scratch_path!(&format!("strace-new-{variant}")));
+        let (old_dir, new_dir) =
+            (scratch_path!(&format!("strace-old-{variant}")), scratch_path!(&format!("strace-new-{variant}")));
         ok(&m16ib(&[&["lift", "--height", "0.1", "--out", s(&old_dir)], *visuals].concat()));
         ok(&m16ib(&[&["lift", "--out", s(&new_dir)], *visuals].concat()));
         let dir = scratch_path!(&format!("strace-{variant}"));

@@ -2,8 +2,8 @@
 //! the documented exit code, never a crash, never garbage with exit 0, and
 //! no output written.
 
-use std::path::Path;
 use crate::support::m16ib;
+use std::path::Path;
 
 /// Runs `args` with `--out DIR/out` and checks the exit code, that stderr
 /// mentions every needle, and that nothing was written.

@@ -3,9 +3,9 @@
 use std::path::Path;
 use std::process::Output;
 
+use crate::support::m16ib;
 use m16ib_core::{Pose, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
-use crate::support::m16ib;
 
 fn stdout(o: &Output) -> String {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -4,8 +4,8 @@
 //! advertisements, subscribes to `/joint_states` and decodes the first message
 //! with the protobuf schema advertised for it; and the addresses refused.
 
-use std::process::Command;
 use crate::support::{m16ib, s};
+use std::process::Command;
 
 #[cfg(feature = "live")]
 #[test]

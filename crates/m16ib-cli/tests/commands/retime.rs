@@ -1,6 +1,6 @@
 //! `m16ib retime` and `m16ib lift --time min` as a user runs them.
 
-use crate::support::{m16ib, s, json};
+use crate::support::{json, m16ib, s};
 
 const LIMITS: &str =
     r#"{ "acceleration_deg_s2": [200, 200, 200, 400, 400, 600], "torque_nm": [100, 300, 80, 20, 20, 10] }"#;

@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
+use crate::support::{m16ib, numbers, ok};
 use m16ib_core::{Payload, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
-use crate::support::{m16ib, ok, numbers};
 
 const CUBE: [&str; 6] = [
     "--mass",

@@ -1,8 +1,8 @@
 //! `m16ib simulate` as a user runs it: the plan of `m16ib lift` replayed
 //! through forward dynamics, its files, and bad input.
 
-use std::path::{Path, PathBuf};
 use crate::support::{m16ib, s};
+use std::path::{Path, PathBuf};
 
 /// The report's plan, as `lift.csv` in `dir`.
 fn plan(dir: &Path) -> PathBuf {

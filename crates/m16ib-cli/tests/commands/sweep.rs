@@ -3,9 +3,9 @@
 //! unreachable point as a row with lift's own error, `--time min` as `lift --time min`,
 //! bad SPECs refused before anything is written, and Ctrl-C leaving no file.
 
+use crate::support::{json, m16ib, s};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use crate::support::{m16ib, s, json};
 
 const DRIVES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/drives-m16ib-illustrative.json");
 

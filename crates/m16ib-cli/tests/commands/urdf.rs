@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
+use crate::support::{m16ib, numbers, ok};
 use m16ib_core::{Payload, Robot};
 use nalgebra::Vector6;
-use crate::support::{m16ib, ok, numbers};
 
 #[test]
 fn urdf_writes_a_file_that_loads_back_as_the_built_in_model() {
