@@ -1,8 +1,20 @@
 #!/usr/bin/env bash
-# Runs every test of the project: the Rust workspace (unit, integration, doc
-# and CLI tests) in release mode, then the Python bindings' pytest suite
-# (built into .venv first).
+# Runs every test of the project: the Rust workspace (unit, integration, doc and
+# CLI tests), then the Python bindings' pytest suite. Both build in the `ci`
+# profile (Cargo.toml: optimised, parallel code generation, incremental) into
+# target/, and the Python package's build reuses the Rust tests' compiled crates.
+#
+#   ./test.sh               everything
+#   ./test.sh rust | python one half
 set -euo pipefail
 cd "$(dirname "$0")"
-cargo test --workspace --release
-scripts/test-python.sh -q
+source scripts/phase.sh
+part=${1:-all}
+case "$part" in all | rust | python) ;; *) echo "usage: $0 [rust|python]" >&2; exit 2 ;; esac
+if [ "$part" != python ]; then
+    phase "Rust build" cargo test --workspace --profile ci --no-run --quiet
+    phase "Rust tests" cargo test --workspace --profile ci --quiet
+fi
+if [ "$part" != rust ]; then
+    scripts/test-python.sh -q
+fi

@@ -1,6 +1,5 @@
 import os
 import pathlib
-import shutil
 import subprocess
 
 import numpy as np
@@ -30,23 +29,29 @@ def random_states(rng, robot, n):
     return rng.uniform(robot.q_min, robot.q_max, size=(n, 6))
 
 
-def releases_the_gil(fn, attempts=3):
-    """Times fn(), then runs it again in another thread while this thread keeps
-    running Python, and asserts that this thread's longest pause is much
-    shorter than the call (so the call released the GIL). Returns the threaded
-    call's result.
-
-    The call should take about half a second (at least 0.1 s): the machine's scheduler alone can pause a
-    thread for tens of milliseconds, so a shorter call cannot tell a held GIL
-    from a busy machine. A pause that long is retried (up to `attempts` runs);
-    a call that holds the GIL fails every one of them."""
+def releases_the_gil(make, n, attempts=3):
+    """make(n) returns a call over n items (states, poses, substeps). The call is sized
+    first: n doubles from the given value until one call takes at least 0.2 s, since the
+    machine's scheduler alone can pause a thread for tens of milliseconds and a shorter
+    call cannot tell a held GIL from a busy machine (a fixed size is too short on a fast
+    machine and needlessly long on a slow one). Then the call runs in another thread
+    while this thread keeps running Python, and this asserts that this thread's longest
+    pause is much shorter than the call (so the call released the GIL). A pause that long
+    is retried (up to `attempts` runs); a call that holds the GIL fails every one of
+    them. Returns the threaded call's result."""
     import threading
     import time
 
-    t0 = time.perf_counter()
-    fn()
-    duration = time.perf_counter() - t0
-    assert duration >= 0.1, f"the call takes {duration:.3f} s; give it more work (about 0.5 s)"
+    for _ in range(12):
+        fn = make(n)
+        t0 = time.perf_counter()
+        fn()
+        duration = time.perf_counter() - t0
+        if duration >= 0.2:
+            break
+        n *= 2
+    else:
+        raise AssertionError(f"a call of size {n // 2} still took only {duration:.3f} s")
     pauses = []
     for _ in range(attempts):
         done = []
@@ -69,12 +74,12 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
 def run_cli(*args):
-    """Runs the `m16ib` CLI ($M16IB_CLI, or through cargo) and returns the finished process."""
-    cli = os.environ.get("M16IB_CLI")
-    cmd = [cli] if cli else ["cargo", "run", "--release", "-q", "-p", "m16ib-cli", "--"]
-    if not cli and shutil.which("cargo") is None:
-        pytest.skip("no cargo to run the CLI")
-    run = subprocess.run(cmd + [str(a) for a in args], cwd=REPO, capture_output=True, text=True)
+    """Runs the `m16ib` binary and returns the finished process: $M16IB_CLI, else the one
+    the test build made (target/ci/m16ib, built by ./test.sh and scripts/test-python.sh)."""
+    cli = pathlib.Path(os.environ.get("M16IB_CLI") or REPO / "target" / "ci" / "m16ib")
+    if not cli.is_file():
+        pytest.skip(f"no m16ib binary at {cli}: run scripts/test-python.sh, or set M16IB_CLI")
+    run = subprocess.run([str(cli)] + [str(a) for a in args], cwd=REPO, capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     return run
 

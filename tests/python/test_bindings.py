@@ -341,17 +341,19 @@ def test_package_ships_type_stubs():
 
 def test_the_gil_check_catches_a_call_that_holds_it(rng):
     """The check itself can fail: list.sort runs in C without releasing the GIL."""
-    values = rng.random(1_500_000).tolist()
     with pytest.raises(AssertionError, match="paused"):
-        releases_the_gil(lambda: sorted(values))
+        releases_the_gil(lambda n: (lambda values=rng.random(n).tolist(): sorted(values)), 250_000)
 
 
 def test_batch_rnea_releases_the_gil(robot, rng):
     """While a large batch runs in another thread, this thread keeps running
     Python: its longest pause is much shorter than the call."""
-    n = 4_000_000  # 0.3–1 s (1.2 million took only 0.084 s in one CI run)
-    q = random_states(rng, robot, n)
-    assert releases_the_gil(lambda: robot.rnea(q, q, q)).shape == (n, 6)
+    def make(n):
+        q = random_states(rng, robot, n)
+        return lambda: robot.rnea(q, q, q)
+
+    tau = releases_the_gil(make, 250_000)
+    assert tau.ndim == 2 and tau.shape[1] == 6 and tau.shape[0] >= 250_000
 
 
 def test_read_trj_round_trip(traj, tmp_path):

@@ -172,9 +172,11 @@ def test_mass_matrix_batch_is_symmetric_to_the_bit(robot, rng):
 def test_batch_releases_the_gil(robot, rng, name):
     """While a large batch runs in another thread, this thread keeps running
     Python: its longest pause is much shorter than the call."""
-    n = {"mass_matrix": 1_000_000, "forward_dynamics": 1_500_000}[name]  # about 0.5 s each
-    inputs = random_inputs(rng, robot, n)
-    assert releases_the_gil(lambda: call(robot, name, inputs)).shape[0] == n
+    def make(n):
+        inputs = random_inputs(rng, robot, n)
+        return lambda: call(robot, name, inputs)
+
+    assert releases_the_gil(make, 100_000).shape[0] >= 100_000
 
 
 # --- bad inputs ---------------------------------------------------------------

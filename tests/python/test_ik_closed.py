@@ -65,9 +65,12 @@ def test_ik_all_batch_equals_per_pose_calls(robot, rng):
 
 
 def test_ik_all_batch_releases_the_gil(robot):
-    poses = np.repeat(robot.fk(np.zeros(6))[None], 300_000, axis=0)
-    qs, valid = releases_the_gil(lambda: robot.ik_all_batch(poses))
-    assert qs.shape == (300_000, 8, 6) and valid.any(axis=1).all()
+    def make(n):
+        poses = np.repeat(robot.fk(np.zeros(6))[None], n, axis=0)
+        return lambda: robot.ik_all_batch(poses)
+
+    qs, valid = releases_the_gil(make, 50_000)
+    assert qs.shape[1:] == (8, 6) and qs.shape[0] >= 50_000 and valid.any(axis=1).all()
 
 
 def test_errors(robot):

@@ -103,7 +103,8 @@ def test_gains_and_substeps_are_used(traj, sim):
 
 
 def test_simulate_releases_the_gil(traj):
-    assert releases_the_gil(lambda: m16ib.simulate(traj, substeps=1500)).err.shape == (251, 6)
+    make = lambda substeps: lambda: m16ib.simulate(traj, substeps=substeps)  # noqa: E731
+    assert releases_the_gil(make, 200).err.shape == (251, 6)
 
 
 @pytest.mark.parametrize(
