@@ -15,6 +15,7 @@ Measures (best of several repeats):
 """
 
 import argparse
+import sys
 import os
 import platform
 import time
@@ -23,6 +24,14 @@ import timeit
 import numpy as np
 
 import m16ib
+
+# The figures are of the published wheel (`pip install ./crates/m16ib-py`, the `wheel`
+# profile), not of the test suite's quicker build that scripts/test-python.sh installs.
+if m16ib.BUILD_PROFILE != "wheel":
+    sys.exit(
+        f"m16ib here was built in the {m16ib.BUILD_PROFILE!r} profile; measure the published build: "
+        "pip install --force-reinstall --no-deps ./crates/m16ib-py"
+    )
 
 
 def best_ns(stmt, number, repeat=7, timer=time.perf_counter):

@@ -11,7 +11,9 @@
 # scripts/bench-pinocchio.sh when it is missing (about 4 minutes, once).
 #
 # --python also runs benches/python_rnea.py in .venv (scripts/test-python.sh
-# builds it) with Pinocchio's Python bindings from the bench venv
+# makes it), with the published build of the package installed there first
+# (`pip install ./crates/m16ib-py`, the `wheel` profile: the test suite installs
+# its quicker `ci` build) and Pinocchio's Python bindings from the bench venv
 # (${M16IB_BENCH_VENV:-target/bench-venv}, same Python version needed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -48,6 +50,8 @@ done
 if [ "$python" = 1 ]; then
     VENV="${M16IB_BENCH_VENV:-target/bench-venv}"
     site=$("$VENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["platlib"])')
+    PATH="$ROOT/.venv/bin:$PATH" .venv/bin/python -m pip install --quiet --force-reinstall --no-deps \
+        --no-build-isolation ./crates/m16ib-py
     echo "# Python: benches/python_rnea.py with Pinocchio from $site" | tee -a "$log"
     # The wheel's modules live under cmeel.prefix (a .pth file, which PYTHONPATH skips, points there).
     pyver=$("$VENV/bin/python" -c 'import sys; print(f"python{sys.version_info[0]}.{sys.version_info[1]}")')

@@ -10,12 +10,21 @@ threads measured in the same run (the machine is shared: only the ratios mean so
 """
 
 import argparse
+import sys
 import time
 
 import numpy as np
 
 import m16ib
 from dask.distributed import Client, LocalCluster
+
+# The figures are of the published wheel (`pip install ./crates/m16ib-py`, the `wheel`
+# profile), not of the test suite's quicker build that scripts/test-python.sh installs.
+if m16ib.BUILD_PROFILE != "wheel":
+    sys.exit(
+        f"m16ib here was built in the {m16ib.BUILD_PROFILE!r} profile; measure the published build: "
+        "pip install --force-reinstall --no-deps ./crates/m16ib-py"
+    )
 
 GRIDS = {
     "small (410 points)": dict(mass="0:20:0.5", height="0.2,0.4", time="2:10:2"),

@@ -5,7 +5,10 @@ criterion bench "retime (TOPP-RA, 1000-interval grid, ...)": the report's lift p
 dynamics callback). After W warm-up calls of each, prints the best and the median
 of R runs of m16ib.retime and of toppra, back to back and alternating, and the ratios.
 
-    .venv/bin/python scripts/bench-toppra.py [--runs R] [--warmup W]    (after scripts/test-python.sh)
+    .venv/bin/python scripts/bench-toppra.py [--runs R] [--warmup W]
+
+(in the .venv of scripts/test-python.sh, with the published build installed there:
+.venv/bin/pip install --force-reinstall --no-deps --no-build-isolation ./crates/m16ib-py)
 """
 
 import argparse
@@ -25,6 +28,14 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
 import m16ib  # noqa: E402
 import test_retime as T  # noqa: E402
+
+# The figures are of the published wheel (`pip install ./crates/m16ib-py`, the `wheel`
+# profile), not of the test suite's quicker build that scripts/test-python.sh installs.
+if m16ib.BUILD_PROFILE != "wheel":
+    sys.exit(
+        f"m16ib here was built in the {m16ib.BUILD_PROFILE!r} profile; measure the published build: "
+        "pip install --force-reinstall --no-deps ./crates/m16ib-py"
+    )
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--runs", type=int, default=15)

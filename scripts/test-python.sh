@@ -51,5 +51,5 @@ wheel() {
 
 phase "Python set-up" setup
 phase "Python wheel" wheel
-export M16IB_CLI="$CARGO_TARGET_DIR/ci/m16ib"
+export M16IB_CLI="$CARGO_TARGET_DIR/ci/m16ib" M16IB_EXPECT_BUILD_PROFILE=ci
 phase "pytest" "$PY" -m pytest tests/python "$@"

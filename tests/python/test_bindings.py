@@ -2,6 +2,7 @@
 differences, IK round trips, batch against per-state calls, the report's
 static torques, and lift() against the core's own CSV and .trj writers."""
 
+import os
 import pathlib
 
 import numpy as np
@@ -387,3 +388,11 @@ def test_read_trj_errors(tmp_path):
 def test_write_plots(traj, tmp_path):
     written = traj.write_plots(tmp_path / "plots")
     assert written and all(pathlib.Path(p).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in written)
+
+
+def test_build_profile_names_the_cargo_profile_of_the_build():
+    """m16ib.BUILD_PROFILE is what the benchmark scripts check before they measure."""
+    expected = os.environ.get("M16IB_EXPECT_BUILD_PROFILE")
+    if expected is None:
+        pytest.skip("M16IB_EXPECT_BUILD_PROFILE is unset (scripts/test-python.sh sets it)")
+    assert m16ib.BUILD_PROFILE == expected

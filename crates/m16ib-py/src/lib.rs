@@ -71,5 +71,6 @@ fn m16ib_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("REPORT_ORIENTATION", rows)?;
     m.add("PARALLEL_THRESHOLD", batch::PARALLEL_THRESHOLD)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("BUILD_PROFILE", env!("M16IB_BUILD_PROFILE"))?;
     Ok(())
 }

@@ -14,6 +14,7 @@ frame F7 in the base frame; Jacobian rows are ω then v.
 """
 
 from ._m16ib import (
+    BUILD_PROFILE,
     PARALLEL_THRESHOLD,
     REPORT_ORIENTATION,
     REPORT_Q0,
@@ -35,6 +36,7 @@ from ._envelope import SweepResult, sweep, sweep_grid
 from . import distributed
 
 __all__ = [
+    "BUILD_PROFILE",
     "PARALLEL_THRESHOLD",
     "REPORT_ORIENTATION",
     "REPORT_Q0",

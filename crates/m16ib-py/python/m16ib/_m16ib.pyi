@@ -25,6 +25,9 @@ REPORT_ORIENTATION: Tuple[Tuple[float, float, float], Tuple[float, float, float]
 """The report's constant orientation Q_f of F7 (eq. 1), rows."""
 PARALLEL_THRESHOLD: int
 """Batches of at least this many states are split across cores."""
+BUILD_PROFILE: str
+"""The Cargo profile the extension was built in: "wheel" for the published wheel (the
+build the speed figures are of), "ci" for the test suite's quicker build."""
 
 class IkError(ValueError):
     """The IK cannot reach a pose (no convergence, or a solution outside a joint range)."""
