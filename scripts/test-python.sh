@@ -2,6 +2,8 @@
 # Builds the m16ib Python package into .venv and runs its pytest suite.
 #
 #   scripts/test-python.sh [pytest args...]
+#   scripts/test-python.sh --setup-only   only the environment (./test.sh runs it
+#                                         beside the Rust build)
 #
 # Needs only python3 (≥ 3.10, with venv and pip) and cargo: it creates .venv if
 # missing, installs maturin, numpy, pytest and the test-only references from PyPI
@@ -49,7 +51,14 @@ wheel() {
         --no-build-isolation ./crates/m16ib-py
 }
 
-phase "Python set-up" setup
+if [ "${1:-}" = --setup-only ]; then
+    phase "Python set-up" setup
+    exit
+fi
+# M16IB_PYTHON_SET_UP=1: the environment is ready (./test.sh set it up beside the Rust build).
+if [ "${M16IB_PYTHON_SET_UP:-0}" != 1 ]; then
+    phase "Python set-up" setup
+fi
 phase "Python wheel" wheel
 export M16IB_CLI="$CARGO_TARGET_DIR/ci/m16ib" M16IB_EXPECT_BUILD_PROFILE=ci
 phase "pytest" "$PY" -m pytest tests/python "$@"
