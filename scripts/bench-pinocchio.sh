@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reference speed of Pinocchio's C++ dynamics on the M-16iB (the same URDF as m16ib
-# exports), per call, for the ratios in the README's speed table.
+# exports), per call, for the ratios of docs/benchmarks.md.
 #
 #   scripts/bench-pinocchio.sh [--states N] [--runs R]
 #

@@ -1,5 +1,5 @@
 // Per-call speed of Pinocchio's C++ dynamics on the M-16iB, the reference for the
-// ratios in the project README's speed table. Built and run by
+// ratios of docs/benchmarks.md. Built and run by
 // scripts/bench-pinocchio.sh (see benches/pinocchio/README.md); by hand:
 //
 //   bench URDF [--states N] [--runs R]

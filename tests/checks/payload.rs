@@ -1,4 +1,4 @@
-//! A payload with a centre-of-mass offset and an inertia (the README's 0.1 m
+//! A payload with a centre-of-mass offset and an inertia (docs/robots.md's 0.1 m
 //! cube of 2 kg hanging 0.05 m below the flange) against formulas written
 //! here from forward kinematics alone: its static torques are those of a
 //! point mass at its centre of mass, τ_j = (z_j × (c − O_j)) · m g_up, and its
@@ -10,7 +10,7 @@ use m16ib_core::inertia::{physical_violations, Inertial};
 use m16ib_core::{fk, Payload, Robot, NJ};
 use nalgebra::{Matrix3, Matrix3x6, Rotation3, Vector3, Vector6};
 
-/// The README's cube: side 0.1 m, 2 kg, centre 0.05 m along z of F_7, I = m a²/6 · 1.
+/// The cube of docs/robots.md: side 0.1 m, 2 kg, centre 0.05 m along z of F_7, I = m a²/6 · 1.
 fn cube() -> Payload {
     let i = 2.0 * 0.1 * 0.1 / 6.0;
     Payload::new(2.0, Vector3::new(0.0, 0.0, 0.05), Matrix3::from_diagonal_element(i)).unwrap()

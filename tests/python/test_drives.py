@@ -28,7 +28,7 @@ def assert_names(exc_info, *needles):
 
 
 def numpy_motor_torques(d, qd, qdd, tau):
-    """τ_m of the README's model, per sample and joint, in numpy (standstill: |ω_m| ≤ 1e-9 rad/s)."""
+    """τ_m of docs/motor-sizing.md's model, per sample and joint, in numpy (standstill: |ω_m| ≤ 1e-9 rad/s)."""
     n, eta = np.asarray(d.gear_ratio), np.asarray(d.efficiency)
     jm, b, tc = np.asarray(d.rotor_inertia_kgm2), np.asarray(d.viscous_nms_per_rad), np.asarray(d.coulomb_nm)
     w, a = n * qd, n * qdd

@@ -8,7 +8,7 @@ import pytest
 
 import m16ib
 
-# The README's example: a 0.1 m cube of 2 kg hanging 0.05 m below the flange.
+# The example of docs/robots.md: a 0.1 m cube of 2 kg hanging 0.05 m below the flange.
 CUBE = dict(mass=2.0, com=[0.0, 0.0, 0.05], inertia=np.diag([2.0 * 0.1**2 / 6] * 3))
 
 

@@ -13,7 +13,7 @@
 //!   M(q) q″ + C(q, q′) q′ (the recursion is quadratic in θ̇), so
 //!   −τmax_j ≤ a_j u + b_j x + c_j ≤ τmax_j;
 //! - motor speed: N_j |q′_j| √x ≤ ω_max,j;
-//! - motor peak torque (README, "Motor sizing"): τ_m = J_m N θ̈ + B N θ̇ +
+//! - motor peak torque (docs/motor-sizing.md): τ_m = J_m N θ̈ + B N θ̇ +
 //!   T_c sign(θ̇) + k τ_L with k = 1/(Nη) (motor driving) or η/N (load
 //!   driving). Both values of k are imposed (the mode is not known before the
 //!   motion is), and the friction B N |θ̇| + T_c is taken at the speed bound

@@ -95,7 +95,7 @@ impl PyDrives {
         Ok(PyDrives { drives: d })
     }
 
-    /// Reads a drives file (JSON; see README.md, "Motor sizing").
+    /// Reads a drives file (JSON; see docs/motor-sizing.md).
     ///
     /// Raises:
     ///     ValueError: the file is malformed (the message gives FILE:LINE, the key and the joint).

@@ -14,7 +14,7 @@ use crate::options::{count, real};
 use crate::trajectory::PyTrajectory;
 
 /// `limits=`: None (the robot's ranges and speeds), a path to a limits file,
-/// or a dict with the limits file's keys (README.md, "m16ib dynamics").
+/// or a dict with the limits file's keys (docs/dynamics.md).
 pub fn limits_arg(py: Python<'_>, robot: &Robot, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Limits> {
     let defaults = Limits::from_robot(robot);
     let Some(obj) = obj else {

@@ -363,7 +363,7 @@ impl PyRobot {
     }
 
     /// A robot from a DH robot file (JSON; see `examples/robots/m16ib.json` and
-    /// the README): the same file `m16ib lift --robot FILE.json` reads.
+    /// docs/robots.md): the same file `m16ib lift --robot FILE.json` reads.
     ///
     /// Args:
     ///     path: the file.

@@ -339,7 +339,7 @@ impl PyTrajectory {
     }
 
     /// The summary as a dict: the keys of the CLI's STEM.summary.json
-    /// (README.md, "The summary file"), SI units, None for no limit.
+    /// (docs/summary-file.md), SI units, None for no limit.
     #[pyo3(signature = (dwell = 0.0))]
     fn summary_dict<'py>(&self, py: Python<'py>, dwell: f64) -> PyResult<Bound<'py, PyAny>> {
         let summary = self.summarise("summary_dict", dwell)?;

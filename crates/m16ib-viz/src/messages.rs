@@ -125,7 +125,7 @@ pub struct JointWrenches {
 }
 json_message!(JointWrenches, "m16ib.JointWrenches");
 
-/// One joint's motor, motor side, SI (the model of README.md, "Motor sizing").
+/// One joint's motor, motor side, SI (the model of docs/motor-sizing.md).
 #[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MotorState {
