@@ -9,6 +9,7 @@ mod cli;
 mod drives;
 mod dynamics;
 mod faults;
+mod golden;
 mod hostile;
 mod ik;
 mod live;
