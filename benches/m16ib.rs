@@ -1,11 +1,11 @@
 //! criterion benchmarks: `cargo bench --bench m16ib`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use m16ib_core::ik::IkOptions;
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::limits::Limits;
-use m16ib_core::retime::{retime, RetimeSpec};
-use m16ib_core::simulate::{simulate, Gains, SimOptions, DEFAULT_BANDWIDTH_HZ};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::jobs::limits::Limits;
+use m16ib_core::jobs::retime::{retime, RetimeSpec};
+use m16ib_core::jobs::simulate::{simulate, Gains, SimOptions, DEFAULT_BANDWIDTH_HZ};
+use m16ib_core::kinematics::ik::IkOptions;
 use m16ib_core::Robot;
 use nalgebra::Vector6;
 use rs_opw_kinematics::kinematic_traits::Kinematics as _;
@@ -21,12 +21,8 @@ fn benches(c: &mut Criterion) {
     let (q, qd, qdd) = (traj.q[k], traj.qd[k], traj.qdd[k]);
 
     c.bench_function("rnea", |b| b.iter(|| robot.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
-    let bodies = robot.bodies();
-    c.bench_function("rnea_fast", |b| {
-        b.iter(|| m16ib_core::rnea_fast::rnea(bodies, black_box(&q), black_box(&qd), black_box(&qdd)))
-    });
     c.bench_function("rnea (report form, plain)", |b| {
-        b.iter(|| m16ib_core::rnea::rnea(&robot, black_box(&q), black_box(&qd), black_box(&qdd)))
+        b.iter(|| m16ib_core::dynamics::rnea::rnea(&robot, black_box(&q), black_box(&qd), black_box(&qdd)))
     });
     c.bench_function("inverse_dynamics (every member's state)", |b| {
         b.iter(|| robot.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd)))
@@ -49,7 +45,9 @@ fn benches(c: &mut Criterion) {
     group.throughput(criterion::Throughput::Elements(n as u64));
     for threads in [1, 2] {
         group.bench_function(format!("{threads} thread(s)"), |b| {
-            b.iter(|| m16ib_core::batch::rnea_batch(&robot, &states, &states, &states, &mut tau, threads).unwrap())
+            b.iter(|| {
+                m16ib_core::dynamics::batch::rnea_batch(&robot, &states, &states, &states, &mut tau, threads).unwrap()
+            })
         });
     }
     group.finish();
@@ -58,7 +56,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("jacobian", |b| b.iter(|| robot.jacobian(black_box(&q))));
 
     // The same robot as a general chain, read back from its URDF (no DH fast paths).
-    let xml = m16ib_core::urdf_export::to_urdf_string(&Robot::m16ib(0.0));
+    let xml = m16ib_core::io::urdf_export::to_urdf_string(&Robot::m16ib(0.0));
     let chain = Robot::from_urdf_str(&xml, None, None, m16ib_core::Payload::point(2.0).unwrap()).unwrap();
     c.bench_function("rnea (URDF chain)", |b| b.iter(|| chain.rnea(black_box(&q), black_box(&qd), black_box(&qdd))));
     c.bench_function("fk (URDF chain)", |b| b.iter(|| chain.fk(black_box(&q))));
@@ -139,7 +137,7 @@ fn benches(c: &mut Criterion) {
 /// lift: 251 samples, exact rates), on 1 and 2 threads, beside a trivial two-thread control
 /// kernel that shows what the machine's two vCPUs gave in the same run.
 fn sweep_benches(c: &mut Criterion) {
-    use m16ib_core::sweep::{sweep, Axis, SweepSpec, Times};
+    use m16ib_core::jobs::sweep::{sweep, Axis, SweepSpec, Times};
     // 16 points of the report's lift, the payload 2 kg … 2.15 kg (each point a full lift).
     let masses: Vec<f64> = (0..16).map(|k| 2.0 + 0.01 * k as f64).collect();
     let robots: Vec<Robot> = masses.iter().map(|&m| Robot::m16ib(m)).collect();

@@ -24,7 +24,7 @@
 
 use criterion::{Criterion, Throughput};
 use m16ib_checks::pinocchio_bench_states;
-use m16ib_core::batch::{rnea_batch, simd_lanes};
+use m16ib_core::dynamics::batch::{rnea_batch, simd_lanes};
 use m16ib_core::Robot;
 use nalgebra::Vector6;
 use std::hint::black_box;
@@ -113,13 +113,13 @@ const KERNEL_FLOPS: u64 = 47;
 /// cosine's 8); the quadrant's bit operations come on top.
 const KERNEL_OPS: u64 = 26;
 
-impl m16ib_core::rnea_fast::Real for Flop {
+impl m16ib_core::kernels::Real for Flop {
     fn splat(x: f64) -> Flop {
         Flop(x)
     }
     fn sin_cos6(q: &[Flop; 6]) -> ([Flop; 6], [Flop; 6]) {
         count(6 * KERNEL_FLOPS, 6 * KERNEL_OPS);
-        let (s, c) = m16ib_core::trig::sin_cos6(&q.map(|x| x.0));
+        let (s, c) = m16ib_core::math::trig::sin_cos6(&q.map(|x| x.0));
         (s.map(Flop), c.map(Flop))
     }
     fn mul_add(a: Flop, b: Flop, c: Flop) -> Flop {
@@ -133,7 +133,7 @@ impl m16ib_core::rnea_fast::Real for Flop {
 fn flops_per_state(robot: &Robot) -> (u64, u64) {
     let x = [Flop(0.3); 6];
     FLOPS.with(|c| c.set((0, 0)));
-    m16ib_core::rnea_fast::rnea_generic(robot.bodies(), &x, &x, &x);
+    m16ib_core::kernels::rnea_generic(m16ib_core::kernels::bodies(robot), &x, &x, &x);
     FLOPS.with(|c| c.get())
 }
 

@@ -1,7 +1,7 @@
 //! criterion benchmarks of the viewers' outputs: `cargo bench --bench viz`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use m16ib_core::lift::{lift, LiftSpec};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
 use m16ib_core::Robot;
 use m16ib_viz::{figures, mcap_bytes, McapOptions};
 use std::hint::black_box;

@@ -2,11 +2,11 @@
 //! reference for the dynamics, written from the Lagrangian form
 //! τ = M(θ) θ̈ + C(θ, θ̇) θ̇ + g(θ) with every quantity in the base frame and
 //! built from forward kinematics alone (no recursion shared with
-//! `m16ib_core::rnea`).
+//! `m16ib_core::dynamics::rnea`).
 
 pub mod urdf_reference;
 
-use m16ib_core::{fk, Robot};
+use m16ib_core::{kinematics::fk, Robot};
 use m16ib_core::{NJ, NM};
 use nalgebra::{Matrix3, Matrix3x6, Matrix6, Vector3, Vector6};
 
@@ -84,7 +84,7 @@ pub fn lagrange_torque(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: 
 /// The M-16iB's DH rows with other twists (0.3, −1.1, 2.0, 0, 0.7, −0.2 rad)
 /// and its links with link 5's centre of mass off its axis: a DH robot with
 /// none of the structure the fast paths specialise for.
-pub fn skewed_dh_parts() -> ([m16ib_core::dh::DhRow; NJ], [m16ib_core::Inertial; NJ]) {
+pub fn skewed_dh_parts() -> ([m16ib_core::model::dh::DhRow; NJ], [m16ib_core::Inertial; NJ]) {
     let base = Robot::m16ib(0.0);
     let mut dh = *base.dh().expect("the built-in model is a DH chain");
     for (row, alpha) in dh.iter_mut().zip([0.3, -1.1, 2.0, 0.0, 0.7, -0.2]) {

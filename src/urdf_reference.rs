@@ -3,7 +3,7 @@
 //! from the file as P · O · R(u, q) (nalgebra's rpy and axis–angle), and the
 //! Lagrangian τ = M θ̈ + C θ̇ + g with every derivative a central finite
 //! difference of those poses. It shares urdf-rs's parsing with
-//! `m16ib_core::urdf` and nothing else.
+//! `m16ib_core::io::urdf` and nothing else.
 
 use std::collections::HashMap;
 

@@ -1,161 +1,176 @@
-//! The core's modules form layers: every `crate::` reference points to a
-//! module below (no cycle), the model (`robot.rs`) depends only on the data
-//! layer beneath it, and the M-16iB's numbers live in its preset file.
+//! The core's layers, read from its folders: `lib.rs` declares one module per
+//! layer, bottom first, and each layer's folder holds its modules. Every
+//! `crate::` reference points to a module of its own layer (without a cycle) or
+//! of a layer below; the crate documentation's table lists every module under its
+//! layer; every layer has a module doc; the model depends only on the layers
+//! beneath it; and the M-16iB's numbers live in its preset file.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-/// Module name (`presets::m16ib`) → the core modules its code refers to.
-fn imports() -> BTreeMap<String, BTreeSet<String>> {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/m16ib-core/src");
+fn src() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/m16ib-core/src")
+}
+
+/// The layers in the order `lib.rs` declares them.
+fn layers() -> Vec<String> {
+    let lib = std::fs::read_to_string(src().join("lib.rs")).unwrap();
+    let layers: Vec<String> = lib
+        .lines()
+        .filter_map(|l| l.strip_prefix("pub mod ").and_then(|r| r.strip_suffix(';')).map(str::to_string))
+        .collect();
+    assert!(layers.len() >= 5, "lib.rs declares the layers {layers:?}");
+    layers
+}
+
+/// Every file of the core but `lib.rs`, by its module (`model::presets::m16ib`;
+/// a layer's own `mod.rs` is the layer).
+fn files() -> BTreeMap<String, PathBuf> {
     let mut out = BTreeMap::new();
-    let mut files = vec![];
-    for dir in [src.clone(), src.join("presets")] {
+    let mut stack = vec![src()];
+    while let Some(dir) = stack.pop() {
         for e in std::fs::read_dir(&dir).unwrap() {
             let p = e.unwrap().path();
-            if p.extension().is_some_and(|x| x == "rs") {
-                files.push(p);
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                let rel = p.strip_prefix(src()).unwrap().with_extension("");
+                let name = rel.to_string_lossy().replace("/mod", "").replace('/', "::");
+                if name != "lib" {
+                    out.insert(name, p);
+                }
             }
         }
     }
-    for p in files {
-        let rel = p.strip_prefix(&src).unwrap().with_extension("");
-        let name = rel.to_string_lossy().replace("/mod", "").replace('/', "::");
-        if name == "lib" {
-            continue; // the crate root re-exports and gathers everything
-        }
-        let text = std::fs::read_to_string(&p).unwrap();
-        let mut deps = BTreeSet::new();
+    out
+}
+
+/// `layer::module` of a module path (a layer's own `mod.rs` is `layer`).
+fn unit(module: &str) -> String {
+    module.split("::").take(2).collect::<Vec<_>>().join("::")
+}
+
+/// Module unit (`model::robot`) → the units its code refers to by `crate::`.
+fn imports() -> BTreeMap<String, BTreeSet<String>> {
+    let mut out: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for (name, path) in files() {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let own = unit(&name);
+        let deps = out.entry(own.clone()).or_default();
         for line in text.lines() {
             let code = line.split("//").next().unwrap(); // doc links are not dependencies
             for (i, _) in code.match_indices("crate::") {
-                let rest = &code[i + 7..];
-                let m: String =
-                    rest.chars().take_while(|c| c.is_ascii_lowercase() || *c == '_' || c.is_ascii_digit()).collect();
-                deps.insert(m);
-            }
-            if name.starts_with("presets::") && code.contains("super::") {
-                deps.insert("presets".into());
+                let path: String = code[i + 7..]
+                    .chars()
+                    .take_while(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_' || *c == ':')
+                    .collect();
+                let segments: Vec<&str> = path.split("::").filter(|s| !s.is_empty()).take(2).collect();
+                let dep = segments.join("::");
+                if !dep.is_empty() && dep != own {
+                    deps.insert(dep);
+                }
             }
         }
-        let own = name.split("::").next().unwrap().to_string();
-        deps.remove(&own);
-        out.insert(name, deps);
+        if own != name {
+            // A file below a unit (`model::presets::m16ib`) belongs to it.
+            deps.remove(&own);
+        }
     }
     out
 }
 
 #[test]
-fn core_modules_have_no_import_cycle() {
-    let g = imports();
-    assert!(g.len() > 20, "found only {} modules", g.len());
-    // Kahn's algorithm on the module (top-level) graph.
-    let top = |m: &str| m.split("::").next().unwrap().to_string();
-    let mut deps: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
-    for (m, d) in &g {
-        deps.entry(top(m)).or_default().extend(d.iter().cloned());
+fn every_layer_is_a_folder_with_a_module_doc() {
+    for layer in layers() {
+        let m = src().join(&layer).join("mod.rs");
+        let text = std::fs::read_to_string(&m).unwrap_or_else(|_| panic!("layer {layer}: no {}", m.display()));
+        let doc = text.lines().take_while(|l| l.starts_with("//!")).count();
+        assert!(doc >= 2, "{}: a module doc of a few lines, not {doc}", m.display());
     }
-    for (m, d) in &deps {
-        for x in d {
-            assert!(deps.contains_key(x), "{m} refers to crate::{x}, which is no module");
+    let top: BTreeSet<String> =
+        std::fs::read_dir(src()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let want: BTreeSet<String> = layers().into_iter().chain(["lib.rs".to_string()]).collect();
+    assert_eq!(top, want, "crates/m16ib-core/src holds the layers' folders and lib.rs only");
+}
+
+#[test]
+fn every_import_points_down_the_layers_without_a_cycle() {
+    let layers = layers();
+    let layer_of = |u: &str| {
+        let l = u.split("::").next().unwrap();
+        layers.iter().position(|x| x == l).unwrap_or_else(|| panic!("{u} is in no layer"))
+    };
+    let g = imports();
+    assert!(g.len() > 40, "found only {} modules", g.len());
+    for (m, deps) in &g {
+        for d in deps {
+            assert!(g.contains_key(d) || layers.contains(d), "{m} refers to crate::{d}, which is no module");
+            assert!(
+                layer_of(d) <= layer_of(m),
+                "{m} imports crate::{d}, of the layer {} above its own ({})",
+                layers[layer_of(d)],
+                layers[layer_of(m)]
+            );
         }
     }
-    let mut left = deps.clone();
-    let mut order = vec![];
+    // Kahn's algorithm on the units; a layer's mod.rs (its methods on Robot) may use
+    // its own modules, which do not use it back.
+    let mut left = g.clone();
     while !left.is_empty() {
         let ready: Vec<String> =
             left.iter().filter(|(_, d)| d.iter().all(|x| !left.contains_key(x))).map(|(m, _)| m.clone()).collect();
         assert!(!ready.is_empty(), "import cycle among {:?}", left.keys().collect::<Vec<_>>());
         for m in ready {
             left.remove(&m);
-            order.push(m);
         }
     }
-    assert_eq!(order.first().map(String::as_str), Some("consts"));
-}
-
-/// The layers of crates/m16ib-core/README.md, bottom first: a module may use
-/// modules of its own layer (without a cycle) and of the layers before it.
-const LAYERS: [(&str, &[&str]); 8] = [
-    ("data", &["consts", "error", "pose", "inertia", "trig"]),
-    ("chain", &["dh", "kinematics"]),
-    ("bodies", &["bodies", "spatial", "opw"]),
-    ("model", &["robot", "dh_table", "drives"]),
-    ("presets", &["presets"]),
-    (
-        "algorithms",
-        &[
-            "fk",
-            "jacobian",
-            "ik",
-            "ik_closed",
-            "configuration",
-            "path",
-            "rates",
-            "differentiate",
-            "rnea",
-            "rnea_fast",
-            "crba",
-            "nonlinear_effects",
-            "aba",
-            "fd_cholesky",
-            "batch",
-            "motor",
-            "spline",
-            "topp",
-            "trajectory",
-        ],
-    ),
-    (
-        "files",
-        &[
-            "input",
-            "output",
-            "json_table",
-            "trj",
-            "csv",
-            "limits",
-            "drives_file",
-            "robot_file",
-            "urdf",
-            "urdf_export",
-            "xml_scan",
-        ],
-    ),
-    ("jobs", &["summary", "summary_json", "lift", "dynamics", "retime", "min_time", "simulate", "sweep"]),
-];
-
-#[test]
-fn every_import_points_down_the_layers() {
-    let layer = |m: &str| {
-        let top = m.split("::").next().unwrap();
-        LAYERS.iter().position(|(_, ms)| ms.contains(&top)).unwrap_or_else(|| panic!("{m} is in no layer"))
-    };
-    for (m, deps) in imports() {
-        for d in deps {
-            assert!(
-                layer(&d) <= layer(&m),
-                "{m} ({}) imports crate::{d} ({}), a layer above it",
-                LAYERS[layer(&m)].0,
-                LAYERS[layer(&d)].0
-            );
-        }
-    }
+    assert!(g["math::consts"].is_empty(), "math::consts uses {:?}", g["math::consts"]);
 }
 
 #[test]
-fn the_model_depends_only_on_the_data_layer() {
+fn the_crate_doc_lists_every_module_under_its_layer() {
+    let lib = std::fs::read_to_string(src().join("lib.rs")).unwrap();
+    let mut listed = BTreeSet::new();
+    let mut layer = String::new();
+    for row in lib.lines().filter_map(|l| l.strip_prefix("//! | ")) {
+        let cells: Vec<&str> = row.split(" | ").map(str::trim).collect();
+        if cells.len() < 3 || cells[0] == "layer" || cells[0].starts_with("---") {
+            continue;
+        }
+        let name = |cell: &str| cell.trim_start_matches("[`").split('`').find(|s| !s.is_empty()).unwrap().to_string();
+        if !cells[0].is_empty() {
+            layer = name(cells[0]);
+        }
+        listed.insert(format!("{layer}::{}", name(cells[1])));
+    }
+    let units: BTreeSet<String> = files().keys().map(|m| unit(m)).filter(|u| u.contains("::")).collect();
+    assert_eq!(listed, units, "the table in lib.rs against the folders");
+}
+
+#[test]
+fn the_model_depends_only_on_the_layers_beneath_it() {
     let g = imports();
-    let allowed: BTreeSet<&str> =
-        ["bodies", "consts", "dh", "error", "inertia", "kinematics", "opw", "pose", "spatial"].into();
+    let model: BTreeSet<&str> = [
+        "math::consts",
+        "math::error",
+        "math::pose",
+        "math::trig",
+        "model::bodies",
+        "model::chain",
+        "model::dh",
+        "model::inertia",
+        "model::opw",
+        "model::spatial",
+    ]
+    .into();
     for (m, bottom) in [
-        ("robot", &allowed),
-        ("bodies", &allowed),
-        ("inertia", &["consts", "error"].into()),
-        ("pose", &["error"].into()),
+        ("model::robot", &model),
+        ("model::bodies", &model),
+        ("model::inertia", &["math::consts", "math::error"].into()),
+        ("math::pose", &["math::error"].into()),
     ] {
         for d in &g[m] {
-            assert!(bottom.contains(d.as_str()), "{m}.rs imports crate::{d}, above it");
+            assert!(bottom.contains(d.as_str()), "{m} imports crate::{d}, above it");
         }
     }
 }

@@ -6,13 +6,13 @@
 //! of profiles whose integral is known in closed form.
 
 use m16ib_checks::{lagrange_torque, mass_matrix as jacobian_mass_matrix, Rng};
-use m16ib_core::drives::Drives;
-use m16ib_core::drives_file::{parse_drives, read_drives, RAD_S_PER_RPM};
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::limits::Limits;
-use m16ib_core::motor::motor_torques;
-use m16ib_core::summary::{MotorQuantity, Motors, Summary};
-use m16ib_core::{batch, csv, summary_json, Error, Robot, Trajectory, NJ};
+use m16ib_core::dynamics::motor::motor_torques;
+use m16ib_core::io::drives_file::{parse_drives, read_drives, RAD_S_PER_RPM};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::jobs::limits::Limits;
+use m16ib_core::jobs::summary::{MotorQuantity, Motors, Summary};
+use m16ib_core::model::drives::Drives;
+use m16ib_core::{dynamics::batch, io::csv, jobs::summary_json, Error, Robot, Trajectory, NJ};
 use nalgebra::{Matrix6, Vector6};
 
 const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/drives-m16ib-illustrative.json");

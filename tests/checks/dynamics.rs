@@ -2,8 +2,8 @@
 //! independent Lagrangian reference of `m16ib_checks`.
 
 use m16ib_checks::{gravity_torque, kinetic_energy, lagrange_torque, mass_matrix, potential_energy, Rng};
-use m16ib_core::presets::m16ib::REPORT_Q0;
-use m16ib_core::{ik, lift, Payload, Robot};
+use m16ib_core::model::presets::m16ib::REPORT_Q0;
+use m16ib_core::{jobs::lift, kinematics::ik, Payload, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// The report's start pose (the IK solution of the first path point).

@@ -1,7 +1,7 @@
 //! The fast paths equal the plain implementations (the test oracles) to 1e-12 relative.
 
 use m16ib_checks::{skewed_dh_parts, Rng};
-use m16ib_core::rnea::rnea;
+use m16ib_core::dynamics::rnea::rnea;
 use m16ib_core::{Payload, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
@@ -23,7 +23,11 @@ fn robots() -> Vec<Robot> {
     let offset = Robot::from_dh(*base.dh().unwrap(), base.limits(), links, payload, base.gravity()).unwrap();
     assert!(Robot::m16ib(2.0).with_payload(payload).rnea_is_specialised());
     assert!(!skew.rnea_is_specialised() && !offset.rnea_is_specialised());
-    vec![base.clone(), Robot::m16ib(0.0), base.with_payload(payload), skew, offset]
+    // Rotor inertias (N²·J_m) on the specialised and on the general code: every public
+    // RNEA includes them, as the report form does.
+    let armature = [1.0, 2.0, 0.5, 0.1, 0.1, 0.05];
+    let (base_rotors, skew_rotors) = (base.with_armature(armature).unwrap(), skew.with_armature(armature).unwrap());
+    vec![base.clone(), Robot::m16ib(0.0), base.with_payload(payload), skew, offset, base_rotors, skew_rotors]
 }
 
 #[test]
@@ -33,17 +37,16 @@ fn fast_rnea_equals_the_report_recursion() {
         for _ in 0..2000 {
             let (q, qd, qdd) = (rng.vector6(7.0), rng.vector6(3.0), rng.vector6(10.0));
             let reference = rnea(&robot, &q, &qd, &qdd);
-            for tau in [m16ib_core::rnea_fast::rnea(robot.bodies(), &q, &qd, &qdd), robot.rnea(&q, &qd, &qdd)] {
-                assert!(rel(&tau, &reference) < 1e-12, "{tau} vs {reference}");
-            }
+            let tau = robot.rnea(&q, &qd, &qdd);
+            assert!(rel(&tau, &reference) < 1e-12, "{tau} vs {reference}");
         }
     }
 }
 
 #[test]
 fn fk_frames_equal_the_product_of_dh_transforms() {
-    use m16ib_core::fk::frames;
-    use m16ib_core::pose::{pose, Pose};
+    use m16ib_core::kinematics::fk::frames;
+    use m16ib_core::math::pose::{pose, Pose};
     let robot = Robot::m16ib(2.0);
     let mut rng = Rng(22);
     for _ in 0..500 {
@@ -61,7 +64,7 @@ fn fk_frames_equal_the_product_of_dh_transforms() {
 
 #[test]
 fn batch_rnea_equals_one_state_at_a_time() {
-    use m16ib_core::batch::{rnea_batch, PARALLEL_THRESHOLD};
+    use m16ib_core::dynamics::batch::{rnea_batch, PARALLEL_THRESHOLD};
     let robot = Robot::m16ib(2.0);
     let mut rng = Rng(23);
     for n in [0, 1, 7, PARALLEL_THRESHOLD + 13] {
@@ -84,7 +87,7 @@ fn batch_rnea_equals_one_state_at_a_time() {
 
 #[test]
 fn batch_rnea_names_a_mismatched_argument() {
-    use m16ib_core::{batch::rnea_batch, Error};
+    use m16ib_core::{dynamics::batch::rnea_batch, Error};
     let robot = Robot::m16ib(2.0);
     let (q, short) = (vec![0.0; 12], vec![0.0; 6]);
     let mut tau = vec![0.0; 12];
@@ -102,7 +105,7 @@ fn batch_rnea_names_a_mismatched_argument() {
 /// one-state recursion, on the plain (unfused) arithmetic that any processor runs.
 #[test]
 fn simd_lanes_equal_the_one_state_recursion() {
-    use m16ib_core::rnea_fast::{rnea_generic, Lanes, Real};
+    use m16ib_core::kernels::{bodies, rnea_generic, Lanes, Real};
     fn check<const N: usize>(robot: &Robot, rng: &mut Rng)
     where
         Lanes<N>: Real,
@@ -111,10 +114,10 @@ fn simd_lanes_equal_the_one_state_recursion() {
             |a: f64| -> [Lanes<N>; 6] { std::array::from_fn(|_| Lanes(std::array::from_fn(|_| rng.range(-a, a)))) };
         let (mut q, qd, qdd) = (draw(7.0), draw(3.0), draw(10.0));
         q[4].0[N - 1] = -3e5; // beyond the sin/cos kernel's range in the last lane
-        let t = rnea_generic(robot.bodies(), &q, &qd, &qdd);
+        let t = rnea_generic(bodies(robot), &q, &qd, &qdd);
         for l in 0..N {
             let lane = |x: &[Lanes<N>; 6]| -> [f64; 6] { std::array::from_fn(|j| x[j].0[l]) };
-            let one = rnea_generic(robot.bodies(), &lane(&q), &lane(&qd), &lane(&qdd));
+            let one = rnea_generic(bodies(robot), &lane(&q), &lane(&qd), &lane(&qdd));
             assert_eq!(std::array::from_fn::<f64, 6, _>(|j| t[j].0[l]), one, "lane {l} of {N}");
         }
     }

@@ -1,8 +1,8 @@
 //! The report's `.trj` format byte for byte, the CSV, and all-or-nothing writes.
 
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::output::{write_atomic, Staged};
-use m16ib_core::{csv, trj, Robot, Trajectory};
+use m16ib_core::io::output::{write_atomic, Staged};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::{io::csv, io::trj, Robot, Trajectory};
 use nalgebra::Vector6;
 
 fn tiny() -> Trajectory {

@@ -1,14 +1,14 @@
 //! Forward dynamics cross-checked against inverse dynamics and physics:
-//! the composite-rigid-body M(θ) ([`m16ib_core::crba`]) against the
+//! the composite-rigid-body M(θ) ([`m16ib_core::dynamics::crba`]) against the
 //! Newton–Euler recursion, the Jacobian form and the kinetic energy of the
-//! members' velocities; the articulated-body θ̈ ([`m16ib_core::aba`])
+//! members' velocities; the articulated-body θ̈ ([`m16ib_core::dynamics::aba`])
 //! against the recursion it inverts and against M⁻¹ (τ − h); the batch
 //! versions against single calls. On the DH M-16iB, the same arm read from
 //! its URDF (a general chain), a DH arm with full inertias and an offset
 //! payload, and a general chain with a turned base and tilted gravity.
 
 use m16ib_checks::{skewed_dh_parts, Rng};
-use m16ib_core::urdf_export::to_urdf_string;
+use m16ib_core::io::urdf_export::to_urdf_string;
 use m16ib_core::Pose;
 use m16ib_core::NJ;
 use m16ib_core::{Inertial, Payload, Robot};
@@ -90,7 +90,7 @@ fn mass_matrix_columns_are_the_recursion_with_a_unit_acceleration() {
             let g = robot.gravity_torques(&q);
             for i in 0..NJ {
                 // The report-form recursion, independent of both fast paths.
-                let col = m16ib_core::rnea::rnea(&robot, &q, &Vector6::zeros(), &unit(i)) - g;
+                let col = m16ib_core::dynamics::rnea::rnea(&robot, &q, &Vector6::zeros(), &unit(i)) - g;
                 let got: Vector6<f64> = m.column(i).into_owned();
                 assert!(rel(&got, &col) < 1e-10, "{name}, column {i}: {got} vs {col}");
             }
@@ -135,7 +135,7 @@ fn kinetic_energy_of_the_mass_matrix_equals_that_of_the_members() {
         for _ in 0..STATES {
             let (q, qd, _) = state(&mut rng, &robot);
             let from_m = 0.5 * qd.dot(&(robot.mass_matrix(&q) * qd));
-            let states = m16ib_core::rnea::inverse_dynamics(&robot, &q, &qd, &Vector6::zeros()).members;
+            let states = m16ib_core::dynamics::rnea::inverse_dynamics(&robot, &q, &qd, &Vector6::zeros()).members;
             let from_members: f64 = robot
                 .members()
                 .iter()
@@ -156,7 +156,7 @@ fn forward_dynamics_inverts_the_recursion() {
     for (name, robot) in robots() {
         for _ in 0..STATES {
             let (q, qd, qdd) = state(&mut rng, &robot);
-            let tau = m16ib_core::rnea::rnea(&robot, &q, &qd, &qdd);
+            let tau = m16ib_core::dynamics::rnea::rnea(&robot, &q, &qd, &qdd);
             let back = robot.forward_dynamics(&q, &qd, &tau);
             assert!(rel(&back, &qdd) < 1e-10, "{name}: {back} vs {qdd} at {q}, {qd}");
         }
@@ -190,7 +190,7 @@ fn the_ltdl_solve_equals_the_articulated_body_algorithm() {
     for (name, robot) in cases {
         for _ in 0..STATES {
             let (q, qd, qdd) = state(&mut rng, &robot);
-            let tau = m16ib_core::rnea::rnea(&robot, &q, &qd, &qdd);
+            let tau = m16ib_core::dynamics::rnea::rnea(&robot, &q, &qd, &qdd);
             let (ltdl, aba) = (robot.forward_dynamics_cholesky(&q, &qd, &tau), robot.forward_dynamics(&q, &qd, &tau));
             assert!(rel(&ltdl, &qdd) < 1e-10, "{name}: {ltdl} vs {qdd} at {q}, {qd}");
             assert!(rel(&ltdl, &aba) < 1e-10, "{name}: {ltdl} vs ABA {aba} at {q}, {qd}");
@@ -206,7 +206,7 @@ fn nonlinear_effects_and_gravity_torques_are_the_recursion_at_rest() {
             let (q, qd, _) = state(&mut rng, &robot);
             let z = Vector6::zeros();
             let h = robot.nonlinear_effects(&q, &qd);
-            assert!(rel(&h, &m16ib_core::rnea::rnea(&robot, &q, &qd, &z)) < 1e-12, "{name}: h at {q}, {qd}");
+            assert!(rel(&h, &m16ib_core::dynamics::rnea::rnea(&robot, &q, &qd, &z)) < 1e-12, "{name}: h at {q}, {qd}");
             let g = robot.gravity_torques(&q);
             assert!(rel(&g, &m16ib_checks::gravity_torque(&robot, &q)) < 1e-10, "{name}: g at {q}");
             // With no torque but gravity compensation, a robot at rest stays at rest.
@@ -218,7 +218,7 @@ fn nonlinear_effects_and_gravity_torques_are_the_recursion_at_rest() {
 
 #[test]
 fn batch_versions_equal_single_calls_bit_for_bit() {
-    use m16ib_core::batch::{forward_dynamics_batch, mass_matrix_batch, PARALLEL_THRESHOLD};
+    use m16ib_core::dynamics::batch::{forward_dynamics_batch, mass_matrix_batch, PARALLEL_THRESHOLD};
     let mut rng = Rng(108);
     for (name, robot) in robots() {
         for n in [0, 1, 7, PARALLEL_THRESHOLD + 13] {
@@ -244,7 +244,7 @@ fn batch_versions_equal_single_calls_bit_for_bit() {
 
 #[test]
 fn batch_versions_name_the_argument_of_the_wrong_length() {
-    use m16ib_core::batch::{forward_dynamics_batch, mass_matrix_batch};
+    use m16ib_core::dynamics::batch::{forward_dynamics_batch, mass_matrix_batch};
     let robot = Robot::m16ib(2.0);
     let (q, short) = (vec![0.0; 12], vec![0.0; 6]);
     let message = |r: m16ib_core::Result<()>| r.unwrap_err().to_string();

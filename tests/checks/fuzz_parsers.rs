@@ -1,17 +1,17 @@
 //! Every input parser fed mutated valid files: the `.trj`, the CSV (with and
 //! without rates, as `dynamics --rates file` and `simulate` read it), the
 //! limits file and the URDF. Each must give a clean error or a result whose
-//! every number is finite and within the bounds of `m16ib_core::consts` —
+//! every number is finite and within the bounds of `m16ib_core::math::consts` —
 //! never a panic, never a NaN.
 //!
 //! CI runs 256 cases per parser (a fraction of a second in all); `M16IB_SOAK=1` runs
 //! 20 000 for a local soak, and `PROPTEST_CASES=N` sets any other count.
 
-use m16ib_core::consts::{MAX_ANGLE, MAX_SPEED};
-use m16ib_core::dynamics::{dynamics, SampleRates};
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::limits::{parse_limits, Limits};
-use m16ib_core::{csv, trj, urdf_export, Payload, Robot, Trajectory};
+use m16ib_core::jobs::dynamics::{dynamics, SampleRates};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::jobs::limits::{parse_limits, Limits};
+use m16ib_core::math::consts::{MAX_ANGLE, MAX_SPEED};
+use m16ib_core::{io::csv, io::trj, io::urdf_export, Payload, Robot, Trajectory};
 use nalgebra::Vector6;
 use proptest::prelude::*;
 

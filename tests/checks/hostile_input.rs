@@ -1,14 +1,14 @@
 //! Hostile input (issue 19): each class of input that crashed, lied or was
 //! silently accepted, with the refusal that replaces it.
 
-use m16ib_core::consts::{MAX_JOB_BYTES, MAX_MASS};
-use m16ib_core::dynamics::{dynamics, SampleRates};
-use m16ib_core::ik::{ik_interruptible, IkOptions};
-use m16ib_core::input::MAX_URDF_BYTES;
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::limits::{check_limits, parse_limits, Limits, Quantity};
-use m16ib_core::path::LinePath;
-use m16ib_core::{csv, trj, urdf_export, Error, Payload, Pose, Robot, Trajectory};
+use m16ib_core::io::input::MAX_URDF_BYTES;
+use m16ib_core::jobs::dynamics::{dynamics, SampleRates};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::jobs::limits::{check_limits, parse_limits, Limits, Quantity};
+use m16ib_core::kinematics::ik::{ik_interruptible, IkOptions};
+use m16ib_core::math::consts::{MAX_JOB_BYTES, MAX_MASS};
+use m16ib_core::timing::path::LinePath;
+use m16ib_core::{io::csv, io::trj, io::urdf_export, Error, Payload, Pose, Robot, Trajectory};
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector3, Vector6};
 
 fn exported() -> String {
@@ -254,7 +254,7 @@ fn a_job_too_big_for_memory_is_refused_before_it_starts() {
         other => panic!("{other:?}"),
     }
     // Just within the bound the path is accepted (it is not run here).
-    let samples = MAX_JOB_BYTES / m16ib_core::consts::JOB_BYTES_PER_SAMPLE;
+    let samples = MAX_JOB_BYTES / m16ib_core::math::consts::JOB_BYTES_PER_SAMPLE;
     assert!(LinePath { dt: 10.0 / (samples - 1) as f64, ..LinePath::default() }.validate().is_ok());
     // An allocation the system refuses is an error, not an abort.
     assert!(matches!(Trajectory::try_with_capacity(0.1, usize::MAX / 8), Err(Error::OutOfMemory { .. })));
@@ -303,7 +303,9 @@ fn an_unreachable_ik_stops_when_interrupted() {
         asked == 3
     });
     match r {
-        Err(Error::Interrupted { iterations }) => assert_eq!(iterations, 3 * m16ib_core::ik::CHECK_EVERY - 1),
+        Err(Error::Interrupted { iterations }) => {
+            assert_eq!(iterations, 3 * m16ib_core::kinematics::ik::CHECK_EVERY - 1)
+        }
         other => panic!("{other:?}"),
     }
 }

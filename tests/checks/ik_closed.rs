@@ -1,8 +1,8 @@
-//! Closed-form IK (crates/m16ib-core/src/ik_closed.rs): round trips, the count of
+//! Closed-form IK (crates/m16ib-core/src/kinematics/ik_closed.rs): round trips, the count of
 //! solutions against the reach loop from many starts, singular poses, other conventions.
 
 use m16ib_checks::Rng;
-use m16ib_core::ik_closed::ClosedSolution;
+use m16ib_core::kinematics::ik_closed::ClosedSolution;
 use m16ib_core::{Pose, Robot};
 use nalgebra::Vector6;
 
@@ -13,7 +13,7 @@ fn pose_gap(a: &Pose, b: &Pose) -> f64 {
 
 /// The largest per-joint difference modulo whole turns.
 fn angle_gap(a: &Vector6<f64>, b: &Vector6<f64>) -> f64 {
-    (a - b).iter().map(|d| m16ib_core::configuration::wrap(*d).abs()).fold(0.0, f64::max)
+    (a - b).iter().map(|d| m16ib_core::kinematics::configuration::wrap(*d).abs()).fold(0.0, f64::max)
 }
 
 fn check_all(robot: &Robot, target: &Pose, sols: &[ClosedSolution]) {
@@ -55,7 +55,7 @@ fn distinct(sols: &[Vector6<f64>]) -> Vec<Vector6<f64>> {
 #[test]
 fn as_many_solutions_as_the_reach_loop_finds_from_many_starts() {
     let robot = Robot::m16ib(0.0);
-    let opts = m16ib_core::ik::IkOptions::default();
+    let opts = m16ib_core::kinematics::ik::IkOptions::default();
     let mut rng = Rng(2);
     let (mut poses, mut total) = (0, 0);
     for _ in 0..300 {
@@ -86,7 +86,7 @@ fn as_many_solutions_as_the_reach_loop_finds_from_many_starts() {
 
 /// z_4 × z_6 from the frames: zero where the wrist is singular.
 fn wrist_alignment(robot: &Robot, q: &Vector6<f64>) -> f64 {
-    let f = m16ib_core::fk::frames(robot, q);
+    let f = m16ib_core::kinematics::fk::frames(robot, q);
     f[3].rotation.matrix().column(2).cross(&f[5].rotation.matrix().column(2)).norm()
 }
 
@@ -102,22 +102,23 @@ fn near_wrist_singular_poses_stay_finite_and_correct() {
             // The frames say axes 4 and 6 are (almost) in line: this is the wrist singularity.
             assert!(wrist_alignment(&robot, &q) <= eps.abs() + 1e-15);
             let target = robot.fk(&q);
-            let sols = m16ib_core::ik_closed::ik_all_from(&robot, &target, &q).unwrap();
+            let sols = m16ib_core::kinematics::ik_closed::ik_all_from(&robot, &target, &q).unwrap();
             check_all(&robot, &target, &sols);
             // θ_1, θ_2, θ_3, θ_5 and θ_4 + θ_6 (axes 4 and 6 turn the same way here) come back.
             let back = sols.iter().any(|s| {
                 let sum = |v: &Vector6<f64>| v[3] + v[5];
-                (0..3).chain([4]).all(|i| m16ib_core::configuration::wrap(s.q[i] - q[i]).abs() < 1e-9)
-                    && m16ib_core::configuration::wrap(sum(&s.q) - sum(&q)).abs() < 1e-9
+                (0..3).chain([4]).all(|i| m16ib_core::kinematics::configuration::wrap(s.q[i] - q[i]).abs() < 1e-9)
+                    && m16ib_core::kinematics::configuration::wrap(sum(&s.q) - sum(&q)).abs() < 1e-9
             });
             assert!(back, "{q} ({eps:e}) not among {sols:?}");
             if eps.abs() < 1e-12 {
                 // Exactly singular: one wrist for q's arm, J4 kept at the reference, J6 completing it.
-                let same_arm =
-                    |s: &&ClosedSolution| (0..3).all(|i| m16ib_core::configuration::wrap(s.q[i] - q[i]).abs() < 1e-9);
+                let same_arm = |s: &&ClosedSolution| {
+                    (0..3).all(|i| m16ib_core::kinematics::configuration::wrap(s.q[i] - q[i]).abs() < 1e-9)
+                };
                 let mine: Vec<_> = sols.iter().filter(same_arm).collect();
                 assert_eq!(mine.len(), 1, "{sols:?}");
-                assert_eq!(mine[0].singular, Some(m16ib_core::ik_closed::Singularity::Wrist));
+                assert_eq!(mine[0].singular, Some(m16ib_core::kinematics::ik_closed::Singularity::Wrist));
                 assert!(angle_gap(&mine[0].q, &q) < 1e-9, "{q} gave {}", mine[0].q);
                 assert!(!mine[0].configuration.flip, "J5 = 0 is N");
                 // Without a reference J4 is 0.
@@ -132,7 +133,7 @@ fn near_wrist_singular_poses_stay_finite_and_correct() {
 
 /// (C − O_1)·x_A: how far the wrist centre (O_5 of the DH frames) is in front of the J1 axis.
 fn wrist_forward(robot: &Robot, q: &Vector6<f64>) -> f64 {
-    let f = m16ib_core::fk::frames(robot, q);
+    let f = m16ib_core::kinematics::fk::frames(robot, q);
     let (o1, o2, c) = (f[0].translation.vector, f[1].translation.vector, f[4].translation.vector);
     let mut x = o2 - o1;
     x.z = 0.0;
@@ -167,7 +168,7 @@ fn near_shoulder_singular_poses_stay_finite_and_correct() {
             let off = f(q[1]).abs();
             assert!(off < 2e-9, "{off}");
             let target = robot.fk(&q);
-            let sols = m16ib_core::ik_closed::ik_all_from(&robot, &target, &q).unwrap();
+            let sols = m16ib_core::kinematics::ik_closed::ik_all_from(&robot, &target, &q).unwrap();
             check_all(&robot, &target, &sols);
             if off <= 1e-12 {
                 assert!(sols.iter().all(|s| s.singular.is_some() && (s.q[0] - q[0]).abs() < 1e-12), "{sols:?}");
@@ -183,7 +184,7 @@ fn near_shoulder_singular_poses_stay_finite_and_correct() {
 fn a_pose_beyond_reach_names_the_distance() {
     let robot = Robot::m16ib(0.0);
     // The arm stretched: the wrist centre as far from the J2 axis as it gets; then 5 cm further out.
-    let f = |q: &Vector6<f64>| m16ib_core::fk::frames(&robot, q);
+    let f = |q: &Vector6<f64>| m16ib_core::kinematics::fk::frames(&robot, q);
     let mut best = (0.0, Vector6::zeros());
     for i in 0..63_000 {
         let q = Vector6::new(0.3, -0.2, -std::f64::consts::PI + 1e-4 * i as f64, 0.4, 0.5, 0.6);
@@ -207,7 +208,7 @@ fn a_pose_beyond_reach_names_the_distance() {
 
 #[test]
 fn arms_of_other_families_name_the_condition_they_fail() {
-    use m16ib_core::dh::DhRow;
+    use m16ib_core::model::dh::DhRow;
     use m16ib_core::{Inertial, JointLimits, Payload};
     use std::f64::consts::FRAC_PI_2;
     let build = |dh: [DhRow; 6]| {
@@ -269,7 +270,7 @@ fn ik_nearest_picks_the_nearest_solution_and_turn() {
         let target = robot.fk(&q);
         let s = robot.ik_nearest(&target, &q).unwrap();
         assert!((s.q - q).amax() < 1e-7, "{q} gave {}", s.q);
-        assert_eq!(s.configuration.turns, [q[0], q[3], q[5]].map(m16ib_core::configuration::turn));
+        assert_eq!(s.configuration.turns, [q[0], q[3], q[5]].map(m16ib_core::kinematics::configuration::turn));
         // Near another solution's turn variant: that one comes back, turn and all.
         let all = robot.ik_all(&target).unwrap();
         for other in all.iter().filter(|o| o.within_limits()) {

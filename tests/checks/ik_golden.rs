@@ -17,9 +17,9 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use m16ib_checks::{shared_testdata, Rng};
-use m16ib_core::configuration::wrap;
-use m16ib_core::ik_closed::ClosedSolution;
-use m16ib_core::pose::pose;
+use m16ib_core::kinematics::configuration::wrap;
+use m16ib_core::kinematics::ik_closed::ClosedSolution;
+use m16ib_core::math::pose::pose;
 use m16ib_core::{Payload, Pose, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
 use rs_opw_kinematics::kinematic_traits::Kinematics as _;
@@ -200,7 +200,7 @@ fn the_ros_industrial_urdf_is_solved_in_its_own_convention() {
 /// axes' origins O_1, O_2, O_3 and the wrist centre O_5 (where axes 4, 5 and 6 meet) of
 /// either chain, up along the base's z.
 fn letters_from_frames(robot: &Robot, q: &Vector6<f64>) -> (bool, bool) {
-    let f = m16ib_core::fk::frames(robot, q);
+    let f = m16ib_core::kinematics::fk::frames(robot, q);
     let o = |i: usize| f[i].translation.vector;
     let mut x_a = o(1) - o(0);
     x_a.z = 0.0;

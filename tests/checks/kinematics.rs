@@ -1,10 +1,10 @@
 //! FK, the Jacobian and the reach loop, cross-checked against each other.
 
 use m16ib_checks::Rng;
-use m16ib_core::ik::{IkOptions, TaskSelection};
-use m16ib_core::jacobian::jacobian_dot_qdot;
-use m16ib_core::pose::{log_rotation, pose_error};
-use m16ib_core::{fk, Error, Robot};
+use m16ib_core::kinematics::ik::{IkOptions, TaskSelection};
+use m16ib_core::kinematics::jacobian::jacobian_dot_qdot;
+use m16ib_core::math::pose::{log_rotation, pose_error};
+use m16ib_core::{kinematics::fk, Error, Robot};
 use nalgebra::{Matrix3, Rotation3, Vector3, Vector6};
 
 #[test]

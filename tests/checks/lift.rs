@@ -1,10 +1,10 @@
 //! The report's job end to end: the path, the joint branch, the exact rates.
 
-use m16ib_core::ik::IkOptions;
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::path::LinePath;
-use m16ib_core::pose::pose_error;
-use m16ib_core::rates::RateMethod;
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::kinematics::ik::IkOptions;
+use m16ib_core::kinematics::rates::RateMethod;
+use m16ib_core::math::pose::pose_error;
+use m16ib_core::timing::path::LinePath;
 use m16ib_core::{Error, Robot};
 use nalgebra::{Vector3, Vector6};
 

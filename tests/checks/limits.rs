@@ -1,9 +1,9 @@
 //! Limits: the defaults, the limits file (values, units, refusals by key and
 //! line), and the verdict on hand-built and real trajectories.
 
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::limits::{check_limits, parse_limits, Limits, Quantity, Violation};
-use m16ib_core::summary::Summary;
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::jobs::limits::{check_limits, parse_limits, Limits, Quantity, Violation};
+use m16ib_core::jobs::summary::Summary;
 use m16ib_core::{Error, Robot, Trajectory};
 use nalgebra::Vector6;
 

@@ -6,8 +6,8 @@
 //! reference. Then the physical-consistency check of inertias.
 
 use m16ib_checks::{lagrange_torque, Rng};
-use m16ib_core::inertia::{physical_violations, Inertial};
-use m16ib_core::{fk, Payload, Robot, NJ};
+use m16ib_core::model::inertia::{physical_violations, Inertial};
+use m16ib_core::{kinematics::fk, Payload, Robot, NJ};
 use nalgebra::{Matrix3, Matrix3x6, Rotation3, Vector3, Vector6};
 
 /// The cube of docs/robots.md: side 0.1 m, 2 kg, centre 0.05 m along z of F_7, I = m a²/6 · 1.

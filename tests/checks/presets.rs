@@ -2,8 +2,8 @@
 //! validating constructor, its documented panics, and the shared glue of
 //! the CLI and Python (direction, added point mass).
 
-use m16ib_core::path::LinePath;
-use m16ib_core::presets::{self, m16ib};
+use m16ib_core::model::presets::{self, m16ib};
+use m16ib_core::timing::path::LinePath;
 use m16ib_core::{Inertial, JointLimits, Payload, Robot, NJ};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
@@ -37,7 +37,7 @@ fn the_preset_passes_the_checks_of_from_dh() {
     assert_eq!(checked.kinematics(), preset.kinematics());
     assert_eq!(checked.members(), preset.members());
     assert_eq!(checked.limits(), preset.limits());
-    assert_eq!(checked.bodies(), preset.bodies());
+    assert_eq!(m16ib_core::kernels::bodies(&checked), m16ib_core::kernels::bodies(&preset));
     assert!(preset.rnea_is_specialised());
     assert_eq!(preset.total_mass(), 111.0);
 }

@@ -1,9 +1,9 @@
 //! The strict `.trj` and CSV readers: what the writers produce reads back,
 //! every kind of malformed file is refused with its line number.
 
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::trj::{parse_trj, read_trj, MAX_POINTS};
-use m16ib_core::{csv, trj, Error, Robot, Trajectory};
+use m16ib_core::io::trj::{parse_trj, read_trj, MAX_POINTS};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::{io::csv, io::trj, Error, Robot, Trajectory};
 
 const ROW: &str = "1.951302704 -0.883049799 -2.258167628 -2.761086164 1.571145357 -3.141452841 1.000000000";
 
@@ -114,7 +114,7 @@ fn file_errors_carry_the_path() {
     // Over 1 GiB (a sparse file): refused before reading.
     let big = dir.join("big.trj");
     let f = std::fs::File::create(&big).unwrap();
-    f.set_len(m16ib_core::input::MAX_FILE_BYTES + 1).unwrap();
+    f.set_len(m16ib_core::io::input::MAX_FILE_BYTES + 1).unwrap();
     let e = read_trj(&big).unwrap_err().to_string();
     assert!(e.contains("larger than the 1 GiB accepted"), "{e}");
 

@@ -5,11 +5,11 @@
 //! interval, and bad paths and limits. (toppra itself, the reference
 //! implementation, is compared in tests/python/test_retime.py.)
 
-use m16ib_core::drives::Drives;
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::limits::Limits;
-use m16ib_core::retime::{retime, RetimeSpec};
-use m16ib_core::spline::JointSpline;
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::jobs::limits::Limits;
+use m16ib_core::jobs::retime::{retime, RetimeSpec};
+use m16ib_core::model::drives::Drives;
+use m16ib_core::timing::spline::JointSpline;
 use m16ib_core::{Robot, Trajectory, NJ};
 use nalgebra::Vector6;
 
@@ -78,7 +78,7 @@ fn the_lift_s_path_under_torque_limits_meets_them_at_every_sample() {
     assert!(nearest <= 0.5 * step + 1e-9, "{nearest} rad from the path's midpoint, samples {step} rad apart");
     assert_eq!((tr.q[0], *tr.q.last().unwrap()), (plan.q[0], *plan.q.last().unwrap()));
     // Some torque limit binds somewhere, and the result is faster than the report's 10 s.
-    assert!(r.binding.iter().any(|b| matches!(b.limit, m16ib_core::retime::Limit::Torque(_))), "{:?}", r.binding);
+    assert!(r.binding.iter().any(|b| matches!(b.limit, m16ib_core::jobs::retime::Limit::Torque(_))), "{:?}", r.binding);
     assert!(r.profile.duration() < 10.0);
 }
 
@@ -94,7 +94,7 @@ fn drives_bound_the_motion_by_motor_speed_and_peak_torque() {
     for qd in &r.traj.qd {
         assert!(qd.amax() <= 1.0 * (1.0 + 1e-6), "joint speed {} above the motor's 100 rad/s / N", qd.amax());
     }
-    assert!(r.binding.iter().any(|b| matches!(b.limit, m16ib_core::retime::Limit::MotorSpeed(_))));
+    assert!(r.binding.iter().any(|b| matches!(b.limit, m16ib_core::jobs::retime::Limit::MotorSpeed(_))));
 }
 
 #[test]
@@ -139,8 +139,8 @@ fn bad_paths_and_limits_are_refused_by_name() {
 
 #[test]
 fn the_shortest_cycloid_is_feasible_just_there_and_never_faster_than_topp_ra() {
-    use m16ib_core::limits::check_limits;
-    use m16ib_core::min_time::shortest_lift;
+    use m16ib_core::jobs::limits::check_limits;
+    use m16ib_core::jobs::min_time::shortest_lift;
     let robot = Robot::m16ib(2.0);
     let mut limits = Limits::from_robot(&robot);
     limits.qdd_max = [Some(200f64.to_radians()); NJ];
@@ -166,7 +166,7 @@ fn the_shortest_cycloid_is_feasible_just_there_and_never_faster_than_topp_ra() {
 
 #[test]
 fn the_optimal_profile_on_the_exact_line_stays_on_it_and_matches_the_spline_s_time() {
-    use m16ib_core::retime::retime_line;
+    use m16ib_core::jobs::retime::retime_line;
     let robot = Robot::m16ib(2.0);
     let mut limits = Limits::from_robot(&robot);
     limits.qdd_max = [200f64, 200.0, 200.0, 400.0, 400.0, 600.0].map(|a| Some(a.to_radians()));

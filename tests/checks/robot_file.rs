@@ -7,8 +7,8 @@
 use std::path::Path;
 
 use m16ib_checks::{lagrange_torque, Rng};
-use m16ib_core::dh_table::{DhConvention, DhJoint};
-use m16ib_core::robot_file::read_robot_file;
+use m16ib_core::io::robot_file::read_robot_file;
+use m16ib_core::model::dh_table::{DhConvention, DhJoint};
 use m16ib_core::{Inertial, Names, Payload, Robot, NJ};
 use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3, Vector6};
 

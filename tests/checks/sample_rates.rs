@@ -3,10 +3,10 @@
 //! the torques it gives against exact-rate torques.
 
 use m16ib_checks::{mass_matrix, Rng};
-use m16ib_core::differentiate::central_difference_rates;
-use m16ib_core::dynamics::{dynamics, SampleRates};
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::{trj, Robot, Trajectory};
+use m16ib_core::jobs::dynamics::{dynamics, SampleRates};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::timing::differentiate::central_difference_rates;
+use m16ib_core::{io::trj, Robot, Trajectory};
 use nalgebra::{Matrix6, Vector6};
 
 /// θ(t) = a + b∘sin(w t + φ) and its derivatives of order 0 … 6, exactly.
@@ -219,7 +219,7 @@ fn the_report_lift_read_back_from_its_trj_gives_the_exact_rate_torques() {
 fn given_rates_reproduce_the_lift_bit_for_bit() {
     let robot = Robot::m16ib(2.0);
     let exact = lift(&robot, &LiftSpec::default()).unwrap();
-    let input = m16ib_core::csv::parse_csv(&m16ib_core::csv::to_csv_string(&exact)).unwrap();
+    let input = m16ib_core::io::csv::parse_csv(&m16ib_core::io::csv::to_csv_string(&exact)).unwrap();
     let d = dynamics(&robot, &input, SampleRates::Given).unwrap();
     assert_eq!(d.tau, exact.tau);
     let no_rates = trj::parse_trj(&trj::to_trj_string(&exact)).unwrap().to_trajectory();

@@ -3,8 +3,8 @@
 //! a free swing keeps its energy to the integrator's order.
 
 use m16ib_checks::{kinetic_energy, potential_energy};
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::simulate::{simulate, Gains, SimOptions, DEFAULT_BANDWIDTH_HZ, DEFAULT_SUBSTEPS};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::jobs::simulate::{simulate, Gains, SimOptions, DEFAULT_BANDWIDTH_HZ, DEFAULT_SUBSTEPS};
 use m16ib_core::{Robot, Trajectory};
 use nalgebra::Vector6;
 
@@ -18,7 +18,7 @@ fn default_options(robot: &Robot, plan: &Trajectory) -> SimOptions {
     SimOptions { gains: Gains::critically_damped(robot, &plan.q[0], DEFAULT_BANDWIDTH_HZ), substeps: DEFAULT_SUBSTEPS }
 }
 
-fn peak(sim: &m16ib_core::simulate::Simulation) -> f64 {
+fn peak(sim: &m16ib_core::jobs::simulate::Simulation) -> f64 {
     sim.peak_errors().iter().map(|p| p.0).fold(0.0, f64::max)
 }
 

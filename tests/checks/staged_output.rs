@@ -1,4 +1,4 @@
-//! All-or-nothing output sets (`m16ib_core::output`) against hostile folders:
+//! All-or-nothing output sets (`m16ib_core::io::output`) against hostile folders:
 //! something else in a target's place, links at the names temporaries used to
 //! have, special files, permissions, a failure while streaming, very long
 //! names, and the leftovers of runs that were killed.
@@ -7,7 +7,7 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use m16ib_core::output::{clean_stale, write_atomic, Staged};
+use m16ib_core::io::output::{clean_stale, write_atomic, Staged};
 use m16ib_core::Error;
 
 /// A fresh scratch folder under the target directory.
@@ -139,7 +139,7 @@ fn special_files_and_links_are_refused_by_name_and_left_alone() {
     }
     // Devices are named too (read-only check: nothing is written near /dev).
     let null = fs::symlink_metadata("/dev/null").unwrap();
-    assert_eq!(m16ib_core::output::file_kind(&null.file_type()), "character device");
+    assert_eq!(m16ib_core::io::output::file_kind(&null.file_type()), "character device");
     assert!(names(&dir).iter().all(|n| !n.starts_with(".m16ib-")), "{:?}", names(&dir));
 }
 
@@ -164,7 +164,7 @@ fn a_failure_while_streaming_removes_the_temporary_and_keeps_the_old_file() {
     fs::write(dir.join("log.mcap"), "old").unwrap();
     let mut s = Staged::new();
     s.add(dir.join("a.csv"), b"new a").unwrap();
-    let full = |w: &mut m16ib_core::output::Sink| {
+    let full = |w: &mut m16ib_core::io::output::Sink| {
         w.write_all(&[0; 10_000]).unwrap();
         // What a writer returns on a full disk.
         Err(Error::Io { action: "write", path: "log.mcap".into(), source: std::io::Error::from_raw_os_error(28) })
@@ -221,7 +221,7 @@ fn hex(p: &str) -> String {
 fn a_commit_cut_short_is_rolled_back_by_the_next_run() {
     // What a run killed halfway through its renames leaves: `a` renamed (its backup kept),
     // `b` not yet (its temporary and its backup, a hard link, still there), `plots/c` new
-    // (it had no earlier file) renamed, and the journal (module doc of m16ib_core::output).
+    // (it had no earlier file) renamed, and the journal (module doc of m16ib_core::io::output).
     let dir = scratch("journal");
     let dead = dead_pid();
     let n = |i: u8, kind: &str| format!(".m16ib-{dead}-{:016x}.{kind}", i);

@@ -7,7 +7,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use m16ib_core::trj::{parse_trj, MAX_POINTS};
+use m16ib_core::io::trj::{parse_trj, MAX_POINTS};
 
 struct Counting;
 

@@ -6,10 +6,10 @@
 
 use m16ib_checks::urdf_reference::UrdfReference;
 use m16ib_checks::{lagrange_torque, shared_testdata, skewed_dh_parts, Rng};
-use m16ib_core::ik::IkOptions;
-use m16ib_core::pose::pose_error;
-use m16ib_core::urdf_export::to_urdf_string;
-use m16ib_core::{fk, Error, Payload, Robot};
+use m16ib_core::io::urdf_export::to_urdf_string;
+use m16ib_core::kinematics::ik::IkOptions;
+use m16ib_core::math::pose::pose_error;
+use m16ib_core::{kinematics::fk, Error, Payload, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 const CHAIN: [&str; 6] = ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"];
@@ -57,7 +57,7 @@ fn the_exported_model_reads_back_as_the_same_robot() {
             assert!((robot.jacobian(&q) - back.jacobian(&q)).amax() < 1e-12);
             let tau = robot.rnea(&q, &qd, &qdd);
             assert!(rel(&back.rnea(&q, &qd, &qdd), &tau) < 1e-12, "{} vs {tau}", back.rnea(&q, &qd, &qdd));
-            assert!(rel(&m16ib_core::rnea::rnea(&back, &q, &qd, &qdd), &tau) < 1e-12);
+            assert!(rel(&m16ib_core::dynamics::rnea::rnea(&back, &q, &qd, &qdd), &tau) < 1e-12);
         }
         // Members 1…5 keep their data; link 6 now carries the payload, which was tool0's <inertial>.
         for i in 0..5 {
@@ -266,7 +266,7 @@ fn an_awkward_urdf_loads_with_its_names_and_limits() {
     assert_eq!(n.joints, AWKWARD_CHAIN.map(String::from));
     assert_eq!(n.links, ["l1", "l2", "l3", "l4", "l5", "l6"].map(String::from));
     assert_eq!(robot.continuous(), &[false, false, true, false, false, false]);
-    let big = m16ib_core::consts::CONTINUOUS_RANGE;
+    let big = m16ib_core::math::consts::CONTINUOUS_RANGE;
     assert_eq!(robot.q_min(), &[-3.0, -2.0, -big, -3.5, -2.4, -6.0]);
     assert_eq!(robot.q_max(), &[3.0, 2.5, big, 3.5, 2.4, 6.0]);
     assert_eq!(robot.qd_max(), &[2.5, 2.5, 3.0, 6.0, 6.0, 9.0]);
@@ -318,7 +318,7 @@ fn awkward_dynamics_agree_with_the_link_by_link_lagrangian() {
         let expected = reference.lagrange_torque(&q, &qd, &qdd, 1e-4);
         assert!(rel(&tau, &expected) < 1e-5, "{tau} vs {expected}");
         // The report's recursion, the fast one and the frame-based Lagrangian of m16ib_checks agree.
-        assert!(rel(&m16ib_core::rnea::rnea(&robot, &q, &qd, &qdd), &tau) < 1e-12);
+        assert!(rel(&m16ib_core::dynamics::rnea::rnea(&robot, &q, &qd, &qdd), &tau) < 1e-12);
         assert!(rel(&robot.inverse_dynamics(&q, &qd, &qdd).tau, &tau) < 1e-12);
         assert!(rel(&lagrange_torque(&robot, &q, &qd, &qdd), &tau) < 1e-6);
     }
@@ -497,7 +497,7 @@ fn ros_industrial_loads_for_kinematics_but_names_the_links_without_inertia() {
     let message = robot.check_dynamics().unwrap_err().to_string();
     assert!(message.contains("'link_1'") && message.contains("<inertial>"), "{message}");
     // lift refuses before any IK.
-    let err = m16ib_core::lift::lift(&robot, &Default::default()).unwrap_err();
+    let err = m16ib_core::jobs::lift::lift(&robot, &Default::default()).unwrap_err();
     assert!(matches!(err, Error::MissingInertia { .. }), "{err:?}");
     // FK agrees with the reference, and IK round-trips.
     let reference = UrdfReference::new(&xml, "base_link", CHAIN);

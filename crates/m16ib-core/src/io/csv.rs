@@ -1,0 +1,185 @@
+//! `lift.csv`: one row per sample, SI units, every value written with the
+//! shortest decimal that reads back to the same f64 (full precision).
+//!
+//! Header: `t,q1..q6,qd1..qd6,qdd1..qdd6,tau1..tau6`, and with drives
+//! `tau_motor1..tau_motor6,speed_motor1..speed_motor6` after them (N·m and rad/s,
+//! motor side: [`crate::dynamics::motor`]).
+//!
+//! [`parse_csv`] reads such a file back strictly: the header must be that
+//! line or a prefix of it ending after q6, qd6, qdd6, tau6 or speed_motor6 (so
+//! `t,q1..q6` alone is a trajectory without rates); every row holds as many finite numbers as the
+//! header has columns (spaces and tabs around a field and at the end of a
+//! line are allowed, no other whitespace or control character), each within
+//! the bounds of [`crate::math::consts`] (|θ| ≤ 1e4 rad, |θ̇| ≤ 1e6 rad/s,
+//! |θ̈| ≤ 1e12 rad/s², |τ| ≤ 1e15 N·m); t must be sampled uniformly,
+//! t_k = t_0 + k·dt within [`TIME_TOLERANCE`]·dt, with dt = (t_{N−1} − t_0)/(N − 1) > 0.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use nalgebra::Vector6;
+
+use crate::io::input::{check_chars, content_lines, finite, read_text};
+use crate::math::consts::MAX_POINTS;
+use crate::math::error::{Error, Number, Result};
+use crate::timing::trajectory::Trajectory;
+
+/// Largest deviation of a sample time from the uniform grid, as a fraction of dt.
+pub const TIME_TOLERANCE: f64 = 1e-6;
+
+/// The six-vector columns of the CSV, in order.
+pub const COLUMNS: [&str; 6] = ["q", "qd", "qdd", "tau", "tau_motor", "speed_motor"];
+
+/// The CSV header line with every column (without newline).
+pub fn header() -> String {
+    header_of(&COLUMNS)
+}
+
+/// A header `t,<name>1..<name>6,…` for six-vector columns `names` (without newline).
+pub fn header_of(names: &[&str]) -> String {
+    let mut cols = vec!["t".to_string()];
+    for name in names {
+        cols.extend((1..=6).map(|i| format!("{name}{i}")));
+    }
+    cols.join(",")
+}
+
+/// CSV text: [`header_of`] `names`, then per time t_k the six values of row k
+/// of each of `columns` (as many as `names`, each as long as `t`).
+pub fn table(names: &[&str], t: &[f64], columns: &[&[Vector6<f64>]]) -> String {
+    let mut s = header_of(names);
+    s.reserve(t.len() * (1 + 6 * columns.len()) * 20);
+    s.push('\n');
+    for (k, tk) in t.iter().enumerate() {
+        push_f64(&mut s, *tk);
+        for column in columns {
+            for x in column[k].iter() {
+                s.push(',');
+                push_f64(&mut s, *x);
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Appends `x` as the shortest round-trip decimal, in exponent form only when
+/// plain notation would be long (|x| < 1e-5 or ≥ 1e16).
+pub fn push_f64(s: &mut String, x: f64) {
+    let _ = write!(s, "{}", Number(x));
+}
+
+/// The CSV text of `traj`: t, q, qd, qdd, tau, and the motor columns when it has them.
+pub fn to_csv_string(traj: &Trajectory) -> String {
+    let all: [&[Vector6<f64>]; 6] = [&traj.q, &traj.qd, &traj.qdd, &traj.tau, &traj.tau_motor, &traj.speed_motor];
+    let blocks = if traj.tau_motor.is_empty() { 4 } else { 6 };
+    table(&COLUMNS[..blocks], &traj.t, &all[..blocks])
+}
+
+/// A field without the spaces and tabs around it.
+fn trim(field: &str) -> &str {
+    field.trim_matches([' ', '\t'])
+}
+
+/// Reads CSV text strictly (see the module header) into a [`Trajectory`]
+/// holding t, dt, q and, when the header has them, qd, qdd and τ (the
+/// vectors of absent columns are empty). Errors are [`Error::Parse`] with
+/// the 1-based line number.
+pub fn parse_csv(text: &str) -> Result<Trajectory> {
+    let full = header();
+    let names: Vec<&str> = full.split(',').collect();
+    let mut lines = content_lines(text);
+    let Some((_, head)) = lines.next() else {
+        return Err(Error::parse(
+            1,
+            format!("empty file: expected the header `{full}` (or its first 7, 13 or 19 columns)"),
+        ));
+    };
+    check_chars(head).map_err(|r| Error::parse(1, r))?;
+    let cols: Vec<&str> = head.split(',').map(trim).collect();
+    for (c, (got, want)) in cols.iter().zip(&names).enumerate() {
+        if got != want {
+            return Err(Error::parse(
+                1,
+                format!("column {} is `{got}`, expected `{want}` (the header is `{full}`)", c + 1),
+            ));
+        }
+    }
+    let width = cols.len();
+    if ![7, 13, 19, 25, 37].contains(&width) {
+        return Err(Error::parse(
+            1,
+            format!(
+                "the header has {width} columns; expected 7 (t, q), 13 (+ qd), 19 (+ qdd), 25 (+ tau) or 37 \
+                 (+ tau_motor, speed_motor): `{full}`"
+            ),
+        ));
+    }
+
+    let mut traj = Trajectory::default();
+    let mut lines_of_rows = Vec::new();
+    for (line, l) in lines {
+        let err = |r: String| Error::parse(line, r);
+        if traj.len() == MAX_POINTS {
+            return Err(err(format!("more than {MAX_POINTS} rows")));
+        }
+        check_chars(l).map_err(err)?;
+        let fields: Vec<&str> = l.split(',').map(trim).collect();
+        if fields.len() != width {
+            return Err(err(format!(
+                "expected {width} comma-separated numbers as in the header, found {}",
+                fields.len()
+            )));
+        }
+        let mut row = [0.0; 37];
+        for (c, f) in fields.iter().enumerate() {
+            row[c] = finite(f, || format!("column {} ({})", c + 1, names[c])).map_err(err)?;
+        }
+        let block = |b: usize| Vector6::from_column_slice(&row[1 + 6 * b..7 + 6 * b]);
+        traj.t.push(row[0]);
+        traj.q.push(block(0));
+        let blocks = [&mut traj.qd, &mut traj.qdd, &mut traj.tau, &mut traj.tau_motor, &mut traj.speed_motor];
+        for (b, v) in blocks.into_iter().enumerate() {
+            if width >= 13 + 6 * b {
+                v.push(block(b + 1));
+            }
+        }
+        lines_of_rows.push(line);
+    }
+
+    if let Some(o) = traj.first_out_of_bounds() {
+        return Err(Error::parse(lines_of_rows[o.sample], o.to_string()));
+    }
+    let n = traj.len();
+    let (Some(&t0), Some(&tn)) = (traj.t.first(), traj.t.last()) else {
+        return Err(Error::parse(2, "no rows after the header"));
+    };
+    if n < 2 {
+        return Err(Error::parse(2, "a single row: at least 2 are needed to define the sample period dt"));
+    }
+    traj.dt = (tn - t0) / (n - 1) as f64;
+    if traj.dt <= 0.0 {
+        return Err(Error::parse(
+            lines_of_rows[n - 1],
+            format!("t must increase: the last row has t = {tn} s, the first {t0} s"),
+        ));
+    }
+    for (k, (&t, &line)) in traj.t.iter().zip(&lines_of_rows).enumerate() {
+        let grid = t0 + k as f64 * traj.dt;
+        if (t - grid).abs() > TIME_TOLERANCE * traj.dt {
+            return Err(Error::parse(
+                line,
+                format!(
+                    "t = {t} s is off the uniform grid t0 + k·dt = {grid} s (k = {k}, dt = {} s from the first and last rows)",
+                    traj.dt
+                ),
+            ));
+        }
+    }
+    Ok(traj)
+}
+
+/// Reads the CSV file at `path` (at most 1 GiB) with [`parse_csv`].
+pub fn read_csv(path: &Path) -> Result<Trajectory> {
+    parse_csv(&read_text(path)?).map_err(|e| e.in_file(path))
+}

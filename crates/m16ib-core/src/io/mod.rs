@@ -1,0 +1,13 @@
+//! Files: bounded reads and all-or-nothing writes, the report's `.trj`, the CSV,
+//! the drives and robot files, URDF in and out.
+
+pub mod csv;
+pub mod drives_file;
+pub mod input;
+pub mod json_table;
+pub mod output;
+pub mod robot_file;
+pub mod trj;
+pub mod urdf;
+pub mod urdf_export;
+pub mod xml_scan;

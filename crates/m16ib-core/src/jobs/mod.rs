@@ -1,0 +1,13 @@
+//! What a user asks for, end to end: the limits and their verdict, the summary,
+//! the report's lift, the dynamics of any trajectory, the fastest motion, the
+//! simulation of a plan and the envelope over a grid.
+
+pub mod dynamics;
+pub mod lift;
+pub mod limits;
+pub mod min_time;
+pub mod retime;
+pub mod simulate;
+pub mod summary;
+pub mod summary_json;
+pub mod sweep;

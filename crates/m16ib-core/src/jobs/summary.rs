@@ -1,0 +1,375 @@
+//! What a user reads at a glance: per joint the peak |τ| and when, the peak
+//! |θ̇| against the joint's speed limit, the smallest margin to the joint
+//! range along the trajectory, and every exceeded limit. A missing limit
+//! counts as infinite.
+//!
+//! With drives ([`Motors`]), per motor: the peak |τ_m| and when, the RMS τ_m
+//! over the motion and over a duty cycle (the motion, then `dwell` seconds
+//! holding the final pose), the peak speed, each against the motor's rated
+//! torque (RMS), peak torque and top speed. RMS values integrate τ_m² by the
+//! trapezoid rule over the samples; the holding torque is computed at the
+//! final pose at rest (θ̇ = θ̈ = 0: the gravity torques g(θ_N) through the
+//! gearbox, [`crate::dynamics::motor`]), not taken from the last sample.
+
+use std::fmt;
+
+use nalgebra::Vector6;
+
+use crate::dynamics::motor::motor_torques;
+use crate::jobs::limits::{check_limits, Limits, Violation};
+use crate::math::consts::NJ;
+use crate::math::error::{Error, Result};
+use crate::model::drives::Drives;
+use crate::model::robot::Robot;
+use crate::timing::trajectory::Trajectory;
+
+/// A peak value and the time it occurs.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Peak {
+    /// The value (absolute for magnitudes).
+    pub value: f64,
+    /// When (s).
+    pub t: f64,
+}
+
+/// Per-joint figures of a trajectory.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointSummary {
+    /// Largest |τ_i| (N·m).
+    pub torque: Peak,
+    /// Largest |θ̇_i| (rad/s).
+    pub speed: Peak,
+    /// The joint's speed limit (rad/s; ∞ when there is none).
+    pub speed_limit: f64,
+    /// Smallest distance to either end of the joint range (rad); negative when outside.
+    pub range_margin: Peak,
+}
+
+/// Per-joint figures of a whole trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// Number of samples.
+    pub points: usize,
+    /// Duration (s).
+    pub duration: f64,
+    /// Sample period (s).
+    pub dt: f64,
+    /// Joints 1…6.
+    pub joints: [JointSummary; NJ],
+    /// Every exceeded joint limit ([`check_limits`]).
+    pub exceeded: Vec<Violation>,
+    /// The most IK iterations any sample took (`None` for a trajectory not made by IK).
+    pub ik_iterations: Option<usize>,
+    /// The motor figures, with drives ([`Summary::with_motors`]).
+    pub motors: Option<Motors>,
+}
+
+/// What a motor figure is judged against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MotorQuantity {
+    /// Peak |τ_m| against the motor's peak torque.
+    PeakTorque,
+    /// RMS τ_m (over the duty cycle) against the motor's rated torque.
+    RmsTorque,
+    /// Peak |ω_m| against the motor's top speed.
+    Speed,
+}
+
+impl MotorQuantity {
+    /// Lower-case name, as the JSON summary spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            MotorQuantity::PeakTorque => "motor_peak_torque",
+            MotorQuantity::RmsTorque => "motor_rms_torque",
+            MotorQuantity::Speed => "motor_speed",
+        }
+    }
+}
+
+/// A motor figure beyond its limit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotorExceeded {
+    /// Joint 1 … 6.
+    pub joint: usize,
+    /// What is exceeded.
+    pub quantity: MotorQuantity,
+    /// The figure (N·m or rad/s, magnitude).
+    pub value: f64,
+    /// Its limit (N·m or rad/s).
+    pub limit: f64,
+    /// When (s; `None` for the RMS torque, a figure of the whole cycle).
+    pub t: Option<f64>,
+}
+
+impl fmt::Display for MotorExceeded {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (what, unit, k) = match self.quantity {
+            MotorQuantity::PeakTorque => ("peak torque", "N·m", 1.0),
+            MotorQuantity::RmsTorque => ("RMS torque", "N·m", 1.0),
+            MotorQuantity::Speed => ("speed", "rpm", 60.0 / std::f64::consts::TAU),
+        };
+        write!(f, "motor {} {what}: {:.4} {unit}", self.joint, self.value * k)?;
+        if let Some(t) = self.t {
+            write!(f, " at t = {t} s")?;
+        }
+        write!(f, ", limit {:.4} {unit}", self.limit * k)
+    }
+}
+
+/// One motor's figures over a trajectory (magnitudes, N·m and rad/s).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotorSummary {
+    /// Peak |τ_m| and when.
+    pub torque: Peak,
+    /// RMS τ_m over the motion.
+    pub rms_motion: f64,
+    /// τ_m holding the final pose at rest (signed).
+    pub holding: f64,
+    /// RMS τ_m over the duty cycle: the motion, then the dwell at the holding torque.
+    pub rms_cycle: f64,
+    /// Peak |ω_m| and when.
+    pub speed: Peak,
+    /// The motor's rated torque (N·m), if any.
+    pub rated_torque: Option<f64>,
+    /// The motor's peak torque (N·m), if any.
+    pub peak_torque: Option<f64>,
+    /// The motor's top speed (rad/s), if any.
+    pub max_speed: Option<f64>,
+}
+
+impl MotorSummary {
+    /// RMS over the cycle / rated torque, peak |τ_m| / peak torque, peak |ω_m| / top speed
+    /// (fractions; `None` where the motor has no such limit).
+    pub fn utilisation(&self) -> [Option<f64>; 3] {
+        [
+            self.rated_torque.map(|l| self.rms_cycle / l),
+            self.peak_torque.map(|l| self.torque.value / l),
+            self.max_speed.map(|l| self.speed.value / l),
+        ]
+    }
+}
+
+/// The motor figures of a trajectory (see the module doc).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motors {
+    /// The holding time after the motion (s).
+    pub dwell: f64,
+    /// Motors 1…6.
+    pub joints: [MotorSummary; NJ],
+    /// Every motor figure beyond its limit, by joint then [`MotorQuantity`] order.
+    pub exceeded: Vec<MotorExceeded>,
+}
+
+impl Motors {
+    /// The figures of `traj` (with θ̇, θ̈, τ and its motor columns,
+    /// [`Trajectory::with_motors`]) for `robot` behind `drives`, with `dwell`
+    /// seconds (finite, ≥ 0) at the final pose.
+    pub fn new(robot: &Robot, drives: &Drives, traj: &Trajectory, dwell: f64) -> Result<Motors> {
+        if !(0.0..=crate::math::consts::MAX_DURATION).contains(&dwell) {
+            return Err(Error::invalid(
+                "dwell",
+                dwell,
+                format!("must be a time in [0, {:e}] s", crate::math::consts::MAX_DURATION),
+            ));
+        }
+        let n = traj.len();
+        if n == 0 || traj.tau_motor.len() != n || traj.speed_motor.len() != n {
+            return Err(Error::invalid(
+                "drives",
+                format!("{} motor torques for {n} samples", traj.tau_motor.len()),
+                "the trajectory needs its motor columns (Trajectory::with_motors)",
+            ));
+        }
+        let z = Vector6::zeros();
+        let (hold, _) = motor_torques(drives, &z, &z, &robot.gravity_torques(&traj.q[n - 1]));
+        let duration = traj.t[n - 1] - traj.t[0];
+        let mut exceeded = Vec::new();
+        let joints = std::array::from_fn(|i| {
+            let tau = |k: usize| traj.tau_motor[k][i];
+            let energy = square_integral(&traj.t, tau);
+            let rms_motion = if duration > 0.0 { (energy / duration).sqrt() } else { tau(0).abs() };
+            let cycle = duration + dwell;
+            let rms_cycle =
+                if cycle > 0.0 { ((energy + dwell * hold[i] * hold[i]) / cycle).sqrt() } else { rms_motion };
+            let m = MotorSummary {
+                torque: peak(traj, |k| tau(k).abs(), |a, b| a > b),
+                rms_motion,
+                holding: hold[i],
+                rms_cycle,
+                speed: peak(traj, |k| traj.speed_motor[k][i].abs(), |a, b| a > b),
+                rated_torque: drives.rated_torque[i],
+                peak_torque: drives.peak_torque[i],
+                max_speed: drives.max_speed[i],
+            };
+            let mut check = |quantity, value: f64, limit: Option<f64>, t| {
+                if let Some(limit) = limit.filter(|&l| value > l) {
+                    exceeded.push(MotorExceeded { joint: i + 1, quantity, value, limit, t });
+                }
+            };
+            check(MotorQuantity::PeakTorque, m.torque.value, m.peak_torque, Some(m.torque.t));
+            check(MotorQuantity::RmsTorque, m.rms_cycle, m.rated_torque, None);
+            check(MotorQuantity::Speed, m.speed.value, m.max_speed, Some(m.speed.t));
+            m
+        });
+        Ok(Motors { dwell, joints, exceeded })
+    }
+}
+
+/// ∫ f² dt over the samples t_k (f(k) at t_k) by the trapezoid rule: the RMS of f over the
+/// motion is √(∫ f² dt / (t_N − t_0)).
+pub fn square_integral(t: &[f64], f: impl Fn(usize) -> f64) -> f64 {
+    (1..t.len()).map(|k| 0.5 * (t[k] - t[k - 1]) * (f(k) * f(k) + f(k - 1) * f(k - 1))).sum()
+}
+
+fn peak(traj: &Trajectory, f: impl Fn(usize) -> f64, larger: impl Fn(f64, f64) -> bool) -> Peak {
+    let mut best = Peak { value: f(0), t: traj.t[0] };
+    for k in 1..traj.len() {
+        let v = f(k);
+        if larger(v, best.value) {
+            best = Peak { value: v, t: traj.t[k] };
+        }
+    }
+    best
+}
+
+impl Summary {
+    /// Summarises `traj` (which must not be empty) against `robot`'s limits.
+    pub fn new(robot: &Robot, traj: &Trajectory) -> Summary {
+        Self::with_limits(&Limits::from_robot(robot), traj)
+    }
+
+    /// Summarises `traj` (which must not be empty) against `limits`.
+    pub fn with_limits(limits: &Limits, traj: &Trajectory) -> Summary {
+        let inf = f64::INFINITY;
+        let joints = std::array::from_fn(|i| {
+            let (lo, hi) = (limits.q_min[i].unwrap_or(-inf), limits.q_max[i].unwrap_or(inf));
+            JointSummary {
+                torque: peak(traj, |k| traj.tau[k][i].abs(), |a, b| a > b),
+                speed: peak(traj, |k| traj.qd[k][i].abs(), |a, b| a > b),
+                speed_limit: limits.qd_max[i].unwrap_or(inf),
+                range_margin: peak(traj, |k| (traj.q[k][i] - lo).min(hi - traj.q[k][i]), |a, b| a < b),
+            }
+        });
+        let duration = match (traj.t.first(), traj.t.last()) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        };
+        Summary {
+            points: traj.len(),
+            duration,
+            dt: traj.dt,
+            joints,
+            exceeded: check_limits(limits, traj),
+            ik_iterations: traj.ik_iterations.iter().max().copied(),
+            motors: None,
+        }
+    }
+
+    /// The summary of `traj` against `limits` and, with `drives`, its motors'
+    /// figures ([`Motors::new`], `dwell` seconds at the final pose; `traj` needs
+    /// its motor columns, [`Trajectory::with_motors`]).
+    pub fn of(
+        robot: &Robot,
+        limits: &Limits,
+        traj: &Trajectory,
+        drives: Option<&Drives>,
+        dwell: f64,
+    ) -> Result<Summary> {
+        let summary = Summary::with_limits(limits, traj);
+        match drives {
+            Some(d) => Ok(summary.with_motors(Motors::new(robot, d, traj, dwell)?)),
+            None => Ok(summary),
+        }
+    }
+
+    /// `traj` with its motor columns when there are `drives` ([`Trajectory::with_motors`]), and
+    /// its summary against `limits` ([`Summary::of`]): what `m16ib lift` reports for a trajectory.
+    pub fn judge(
+        robot: &Robot,
+        limits: &Limits,
+        traj: Trajectory,
+        drives: Option<&Drives>,
+        dwell: f64,
+    ) -> Result<(Trajectory, Summary)> {
+        let traj = match drives {
+            Some(d) => traj.with_motors(d),
+            None => traj,
+        };
+        let summary = Summary::of(robot, limits, &traj, drives, dwell)?;
+        Ok((traj, summary))
+    }
+
+    /// The same summary with the motor figures.
+    pub fn with_motors(mut self, motors: Motors) -> Summary {
+        self.motors = Some(motors);
+        self
+    }
+
+    /// True when no limit is exceeded: no joint limit ([`Summary::exceeded`]),
+    /// no motor limit.
+    pub fn within_limits(&self) -> bool {
+        self.exceeded.is_empty() && self.motors.as_ref().is_none_or(|m| m.exceeded.is_empty())
+    }
+}
+
+impl fmt::Display for Summary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "{} points over {} s", self.points, self.duration)?;
+        writeln!(f, "joint    peak |tau|       at    peak |qd|   limit    use       at   range margin       at")?;
+        writeln!(f, "          (N·m)        (s)      (°/s)    (°/s)     (%)      (s)       (°)          (s)")?;
+        for (i, j) in self.joints.iter().enumerate() {
+            writeln!(
+                f,
+                "  {}  {:12.4} {:8.2} {:11.4} {:8.1} {:6.2}% {:8.2} {:11.3} {:11.2}",
+                i + 1,
+                j.torque.value,
+                j.torque.t,
+                j.speed.value.to_degrees(),
+                j.speed_limit.to_degrees(),
+                100.0 * j.speed.value / j.speed_limit,
+                j.speed.t,
+                j.range_margin.value.to_degrees(),
+                j.range_margin.t,
+            )?;
+        }
+        if let Some(m) = &self.motors {
+            write!(f, "{m}")?;
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for Motors {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let rpm = 60.0 / std::f64::consts::TAU;
+        let pct = |x: Option<f64>| x.map_or("      -".to_string(), |u| format!("{:6.1}%", 100.0 * u));
+        let lim = |x: Option<f64>, k: f64| x.map_or("       -".to_string(), |l| format!("{:8.2}", l * k));
+        writeln!(f, "motor  peak |tau_m|     at   RMS motion  RMS cycle    rated   RMS use    peak   peak use  peak speed      at      max  speed use")?;
+        writeln!(
+            f,
+            "          (N·m)        (s)     (N·m)      (N·m)      (N·m)               (N·m)               (rpm)        (s)    (rpm)        (dwell {} s)",
+            self.dwell
+        )?;
+        for (i, m) in self.joints.iter().enumerate() {
+            let [u_rms, u_peak, u_speed] = m.utilisation();
+            writeln!(
+                f,
+                "  {}  {:12.4} {:8.2} {:11.4} {:10.4} {} {}  {} {}  {:10.1} {:8.2} {} {}",
+                i + 1,
+                m.torque.value,
+                m.torque.t,
+                m.rms_motion,
+                m.rms_cycle,
+                lim(m.rated_torque, 1.0),
+                pct(u_rms),
+                lim(m.peak_torque, 1.0),
+                pct(u_peak),
+                m.speed.value * rpm,
+                m.speed.t,
+                lim(m.max_speed, rpm),
+                pct(u_speed),
+            )?;
+        }
+        Ok(())
+    }
+}
