@@ -18,17 +18,10 @@ macro_rules! say_raw {
 }
 
 mod args;
-mod dynamics_cmd;
-mod ik_cmd;
-mod lift_cmd;
+mod commands;
 mod outdir;
 mod outputs;
-mod retime_cmd;
 mod robot_arg;
-mod robot_cmd;
-mod simulate_cmd;
-mod sweep_cmd;
-mod urdf_cmd;
 mod verdict;
 
 use std::process::ExitCode;
@@ -39,14 +32,14 @@ fn main() -> ExitCode {
     ignore_file_size_signal();
     let cli = args::Cli::parse();
     let result = match cli.command {
-        args::Command::Lift(a) => lift_cmd::run(&a),
-        args::Command::Dynamics(a) => dynamics_cmd::run(&a),
-        args::Command::Urdf(a) => urdf_cmd::run(&a),
-        args::Command::Simulate(a) => simulate_cmd::run(&a),
-        args::Command::Retime(a) => retime_cmd::run(&a),
-        args::Command::Ik(a) => ik_cmd::run(&a),
-        args::Command::Robot(a) => robot_cmd::run(&a),
-        args::Command::Sweep(a) => sweep_cmd::run(&a),
+        args::Command::Lift(a) => commands::lift::run(&a),
+        args::Command::Dynamics(a) => commands::dynamics::run(&a),
+        args::Command::Urdf(a) => commands::urdf::run(&a),
+        args::Command::Simulate(a) => commands::simulate::run(&a),
+        args::Command::Retime(a) => commands::retime::run(&a),
+        args::Command::Ik(a) => commands::ik::run(&a),
+        args::Command::Robot(a) => commands::robot::run(&a),
+        args::Command::Sweep(a) => commands::sweep::run(&a),
     };
     match result {
         Ok(code) => code,

@@ -33,7 +33,7 @@ impl OutDir {
         let out = OutDir { path: path.to_path_buf(), created };
         for dir in &out.created {
             let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-            m16ib_core::output::sync_dir(parent).map_err(io).inspect_err(|_| out.remove_created())?;
+            m16ib_core::io::output::sync_dir(parent).map_err(io).inspect_err(|_| out.remove_created())?;
         }
         Ok(out)
     }

@@ -1,15 +1,15 @@
 //! Writing a command's results: the files it names itself (`.trj`, `.csv`),
 //! then, unless skipped, the Foxglove log (streamed into its temporary file)
 //! and layout and the figures. All of them are one staged set
-//! ([`m16ib_core::output`]): a failure at any point leaves the earlier outputs
+//! ([`m16ib_core::io::output`]): a failure at any point leaves the earlier outputs
 //! as they were, and removes what this run created (temporaries, folders).
 //! With `--live` the Foxglove server is started before anything is written
 //! (an address it cannot listen on writes nothing) and plays the motion after.
 
 use std::path::{Path, PathBuf};
 
-use m16ib_core::drives::Drives;
-use m16ib_core::output::Staged;
+use m16ib_core::io::output::Staged;
+use m16ib_core::model::drives::Drives;
 use m16ib_core::{Error, Result, Robot, Trajectory};
 use m16ib_viz::layout::{layout_json, layout_json_with_plan};
 use m16ib_viz::{Figure, McapOptions};

@@ -7,8 +7,8 @@ use crate::args::RobotArgs;
 
 use std::path::Path;
 
-use m16ib_core::presets::{self, Preset};
-use m16ib_core::robot_file::read_robot_file;
+use m16ib_core::io::robot_file::read_robot_file;
+use m16ib_core::model::presets::{self, Preset};
 use m16ib_core::{Error, Payload, Result, Robot};
 use nalgebra::{Matrix3, Vector3};
 
@@ -47,7 +47,7 @@ pub fn load_kinematics(args: &RobotArgs) -> Result<(Robot, Option<Preset>)> {
 
 /// The robot of `--robot PATH|NAME` (`None`: the default preset) carrying
 /// `payload` (added to a URDF's own): a preset, a DH robot file (`.json`,
-/// [`m16ib_core::robot_file`]) or a URDF with its `--base-link`, `--tip-link`.
+/// [`m16ib_core::io::robot_file`]) or a URDF with its `--base-link`, `--tip-link`.
 pub fn robot_from(
     robot: Option<&Path>,
     base: Option<&str>,

@@ -5,11 +5,11 @@
 
 use std::process::ExitCode;
 
-use m16ib_core::drives::Drives;
-use m16ib_core::drives_file::read_drives;
-use m16ib_core::limits::{read_limits, Limits, Quantity};
-use m16ib_core::summary::Summary;
-use m16ib_core::{summary_json, Result, Robot, Trajectory};
+use m16ib_core::io::drives_file::read_drives;
+use m16ib_core::jobs::limits::{read_limits, Limits, Quantity};
+use m16ib_core::jobs::summary::Summary;
+use m16ib_core::model::drives::Drives;
+use m16ib_core::{jobs::summary_json, Result, Robot, Trajectory};
 
 use crate::args::{DrivesArgs, LimitsArgs};
 

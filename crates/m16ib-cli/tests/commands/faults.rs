@@ -13,7 +13,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use crate::support::{m16ib, ok, s};
-use m16ib_core::output::clean_stale;
+use m16ib_core::io::output::clean_stale;
 
 /// The files under `dir` (relative path → bytes) and m16ib's temporaries there.
 fn snapshot(dir: &Path) -> (BTreeMap<String, Vec<u8>>, Vec<String>) {

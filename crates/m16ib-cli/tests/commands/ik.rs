@@ -157,7 +157,7 @@ fn ik_exit_codes() {
         assert!(err.contains("invalid --pose") && err.len() < 200, "{err}");
     }
     // An arm of another family: exit 2, naming the condition.
-    use m16ib_core::dh::DhRow;
+    use m16ib_core::model::dh::DhRow;
     use m16ib_core::{Inertial, JointLimits, Payload};
     let row = |a: f64, b: f64, alpha: f64| DhRow { a, b, alpha };
     let h = std::f64::consts::FRAC_PI_2;
@@ -177,7 +177,7 @@ fn ik_exit_codes() {
     )
     .unwrap();
     let file = scratch!("ur5").join("ur5.urdf");
-    std::fs::write(&file, m16ib_core::urdf_export::to_urdf_string(&ur5)).unwrap();
+    std::fs::write(&file, m16ib_core::io::urdf_export::to_urdf_string(&ur5)).unwrap();
     let o = m16ib(&["ik", "--pose", "400,100,300,180,0,0", "--robot", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);

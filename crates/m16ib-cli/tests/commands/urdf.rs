@@ -87,7 +87,7 @@ fn a_bad_robot_file_is_refused_naming_it() {
     let bare = Robot::m16ib(0.0);
     let five = write(
         "five.urdf",
-        &m16ib_core::urdf_export::to_urdf_string(&bare).replace(
+        &m16ib_core::io::urdf_export::to_urdf_string(&bare).replace(
             r#"type="revolute">
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>"#,
             r#"type="fixed">
@@ -186,16 +186,17 @@ fn base_and_tip_links_pick_the_chain_of_a_file_with_several_tips() {
     let dir = scratch!("urdf-tips");
     // The exported arm with its flange renamed and a camera beside it on link 6:
     // two leaves behind six joints, neither called tool0.
-    let xml = m16ib_core::urdf_export::to_urdf_string(&Robot::m16ib(0.0)).replace("\"tool0\"", "\"flange\"").replace(
-        "</robot>",
-        r#"  <link name="camera"/>
+    let xml =
+        m16ib_core::io::urdf_export::to_urdf_string(&Robot::m16ib(0.0)).replace("\"tool0\"", "\"flange\"").replace(
+            "</robot>",
+            r#"  <link name="camera"/>
   <joint name="camera_mount" type="fixed">
     <origin xyz="0 0.05 0" rpy="0 0 0"/>
     <parent link="link_6"/>
     <child link="camera"/>
   </joint>
 </robot>"#,
-    );
+        );
     let file = dir.join("two-tips.urdf");
     std::fs::write(&file, xml).unwrap();
     let f = file.to_str().unwrap();

@@ -1,23 +1,99 @@
 //! `m16ib lift`: the report's job end to end.
 
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use m16ib_core::configuration::ConfigurationSpec;
-use m16ib_core::lift::{lift, LiftSpec};
-use m16ib_core::min_time::shortest_lift;
-use m16ib_core::path::LinePath;
-use m16ib_core::rates::RateMethod;
-use m16ib_core::retime::{retime_line, RetimeSpec};
-use m16ib_core::{csv, presets, trj, Error, Result, Robot};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::jobs::min_time::shortest_lift;
+use m16ib_core::jobs::retime::{retime_line, RetimeSpec};
+use m16ib_core::kinematics::configuration::ConfigurationSpec;
+use m16ib_core::kinematics::rates::RateMethod;
+use m16ib_core::timing::path::LinePath;
+use m16ib_core::{io::csv, io::trj, model::presets, Error, Result, Robot};
 use nalgebra::{Vector3, Vector6};
 
-use clap::ValueEnum;
-
-use crate::args::{Duration, LiftArgs, Profile, Rates};
+use crate::args::{finite_f64, DrivesArgs, LimitsArgs, PathArgs, RobotArgs, VisualArgs};
 use crate::outputs;
 use crate::robot_arg::load_robot;
 use crate::verdict;
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct LiftArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Distance travelled (m).
+    #[arg(long, value_name = "M", default_value_t = 0.2, value_parser = finite_f64, allow_hyphen_values = true)]
+    pub height: f64,
+    /// Duration of the motion (s), or `min`: the shortest for which every limit in force holds
+    /// (the sample count stays --time's default over --dt: 10 s / 0.04 s = 250 intervals).
+    #[arg(long, value_name = "S|min", default_value = "10", value_parser = duration, allow_hyphen_values = true)]
+    pub time: Duration,
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// The first path point's branch: a FANUC configuration ("N U T", or with the J1, J4, J6
+    /// turn numbers "N U T, 0, 0, 0") solved in closed form, or `nearest`: the reach loop from
+    /// --q0.
+    #[arg(long, value_name = "\"N U T\"|nearest", default_value = "nearest", conflicts_with = "q0")]
+    pub config: String,
+    /// The timing along the line: the report's cycloid s(t) = t/T − sin(2πt/T)/(2π) over
+    /// --time, or `optimal`: the fastest motion the limits allow (TOPP-RA on the exact line and
+    /// IK; sampled at --dt or less).
+    #[arg(long, value_enum, default_value_t = Profile::Cycloid, conflicts_with = "time")]
+    pub profile: Profile,
+    /// How joint rates and accelerations are obtained.
+    #[arg(long, value_enum, default_value_t = Rates::Exact)]
+    pub rates: Rates,
+    /// Output folder (created if needed).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub limits: LimitsArgs,
+    #[command(flatten)]
+    pub drives: DrivesArgs,
+    #[command(flatten)]
+    pub visuals: VisualArgs,
+}
+
+/// `lift --profile` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Profile {
+    /// The report's s(t) = t/T − sin(2πt/T)/(2π) over --time.
+    Cycloid,
+    /// The time-optimal timing under the limits (TOPP-RA along the exact line).
+    Optimal,
+}
+
+/// `--rates` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Rates {
+    /// θ̇ = J⁻¹ẋ, θ̈ = J⁻¹(ẍ − J̇θ̇), exact on the path.
+    Exact,
+    /// Backward differences of the IK samples (the report's Annex).
+    FiniteDifference,
+    /// Backward differences and a 4-tap moving average (as the report plots them).
+    FiniteDifferenceFiltered,
+}
+
+/// `--time`: seconds, or the shortest feasible.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Duration {
+    /// T (s).
+    Fixed(f64),
+    /// The shortest T the limits allow.
+    Min,
+}
+
+/// A finite number of seconds, or `min`.
+fn duration(s: &str) -> Result<Duration, String> {
+    if s.trim() == "min" {
+        Ok(Duration::Min)
+    } else {
+        finite_f64(s).map(Duration::Fixed).map_err(|e| format!("{e} (or `min`: the shortest feasible duration)"))
+    }
+}
 
 /// The first guess of `--time min` (the report's T), which with `--dt` sets the sample count.
 pub const DEFAULT_TIME: f64 = 10.0;

@@ -1,16 +1,41 @@
 //! `m16ib ik`: every closed-form IK solution of a flange pose, one line each,
 //! named by its FANUC configuration.
 
+use clap::{Args, ValueEnum};
 use std::process::ExitCode;
 
-use m16ib_core::configuration::pose_from_xyzwpr;
-use m16ib_core::consts::{MAX_ANGLE, MAX_LENGTH};
-use m16ib_core::error::Number;
-use m16ib_core::ik_closed::ClosedSolution;
+use m16ib_core::kinematics::configuration::pose_from_xyzwpr;
+use m16ib_core::kinematics::ik_closed::ClosedSolution;
+use m16ib_core::math::consts::{MAX_ANGLE, MAX_LENGTH};
+use m16ib_core::math::error::Number;
 use m16ib_core::{Error, Result};
 
-use crate::args::{IkArgs, IkUnits};
+use crate::args::{xyzwpr, RobotArgs};
 use crate::robot_arg::load_kinematics;
+
+/// `m16ib ik`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct IkArgs {
+    /// The flange pose in the base frame, as on a FANUC pendant: position X,Y,Z and the angles
+    /// W,P,R about the base's fixed x, y, z axes (orientation Rz(R)·Ry(P)·Rx(W)).
+    #[arg(long, value_name = "X,Y,Z,W,P,R", value_parser = xyzwpr, allow_hyphen_values = true)]
+    pub pose: [f64; 6],
+    /// Units of --pose and of the printed angles: mm and degrees (as on the pendant), or m and rad.
+    #[arg(long, value_enum, default_value_t = IkUnits::MmDeg)]
+    pub units: IkUnits,
+    #[command(flatten)]
+    pub robot: RobotArgs,
+}
+
+/// `ik --units` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum IkUnits {
+    /// Millimetres and degrees.
+    MmDeg,
+    /// Metres and radians.
+    MRad,
+}
 
 pub fn run(a: &IkArgs) -> Result<ExitCode> {
     let (robot, _) = load_kinematics(&a.robot)?;
@@ -21,7 +46,7 @@ pub fn run(a: &IkArgs) -> Result<ExitCode> {
         IkUnits::MRad => (1.0, 1.0, 6, "m, rad"),
     };
     let (xyz, wpr) = ([x * length, y * length, z * length], [w * angle, p * angle, r * angle]);
-    // Bounded as every length and angle input is (m16ib_core::consts).
+    // Bounded as every length and angle input is (m16ib_core::math::consts).
     if xyz.iter().any(|v| v.abs() > MAX_LENGTH) || wpr.iter().any(|v| v.abs() > MAX_ANGLE) {
         return Err(Error::invalid(
             "pose",

@@ -1,16 +1,51 @@
 //! `m16ib simulate`: a plan's torques applied to the arm under a PD loop.
 
+use clap::Args;
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use m16ib_core::csv::read_csv;
-use m16ib_core::drives_file::read_drives;
-use m16ib_core::simulate::{geared, simulate, to_csv_string, Gains, SimOptions, DEFAULT_BANDWIDTH_HZ};
+use m16ib_core::io::csv::read_csv;
+use m16ib_core::io::drives_file::read_drives;
+use m16ib_core::jobs::simulate::{geared, simulate, to_csv_string, Gains, SimOptions, DEFAULT_BANDWIDTH_HZ};
 use m16ib_core::{Error, Result, NJ};
 
-use crate::args::SimulateArgs;
+use crate::args::{vec6, RobotArgs, VisualArgs};
 use crate::outputs::{self, write_run, Run};
 use crate::robot_arg::load_robot;
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SimulateArgs {
+    /// The plan: a CSV with the columns `m16ib lift` or `m16ib dynamics` writes (t, q, qd, qdd, tau).
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: PathBuf,
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Proportional gains K_p (N·m/rad), one per joint (default: each joint critically damped
+    /// at 10 Hz with its own inertia M_ii at the first sample).
+    #[arg(long, value_name = "K1,…,K6", value_parser = vec6, allow_hyphen_values = true, conflicts_with = "open_loop")]
+    pub kp: Option<[f64; 6]>,
+    /// Derivative gains K_d (N·m·s/rad), one per joint (default: as for --kp).
+    #[arg(long, value_name = "D1,…,D6", value_parser = vec6, allow_hyphen_values = true, conflicts_with = "open_loop")]
+    pub kd: Option<[f64; 6]>,
+    /// No feedback: the planned torques alone.
+    #[arg(long)]
+    pub open_loop: bool,
+    /// RK4 steps per sample interval of the plan.
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    pub substeps: usize,
+    /// JSON drives file (as for `lift --drives`): each rotor's inertia N²·J_m joins the arm's
+    /// mass matrix, and its torque N²·J_m·q̈ the plan's feed-forward.
+    #[arg(long, value_name = "FILE")]
+    pub drives: Option<PathBuf>,
+    /// Output folder (created if needed); receives STEM.sim.csv, STEM.sim.mcap,
+    /// STEM.sim.layout.json and plots/STEM.sim_*.png (STEM: the plan file's stem).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub visuals: VisualArgs,
+}
 
 pub fn run(a: &SimulateArgs) -> Result<ExitCode> {
     let started = Instant::now();

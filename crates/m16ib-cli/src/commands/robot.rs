@@ -1,13 +1,27 @@
 //! `m16ib robot --show FILE|NAME`: the model as m16ib reads it.
 
+use clap::Args;
 use std::fmt::Write as _;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-use m16ib_core::inertia::{Inertial, PHYSICAL_TOLERANCE};
+use m16ib_core::model::inertia::{Inertial, PHYSICAL_TOLERANCE};
 use m16ib_core::{Error, Kinematics, Payload, Pose, Result, Robot, NJ};
 
-use crate::args::RobotShowArgs;
 use crate::robot_arg::robot_from;
+
+#[derive(Debug, Args)]
+pub struct RobotShowArgs {
+    /// The robot to print: a URDF file, a DH robot file (.json) or a built-in robot's name.
+    #[arg(long, value_name = "FILE|NAME")]
+    pub show: PathBuf,
+    /// With a URDF: the link the chain starts from.
+    #[arg(long, value_name = "LINK")]
+    pub base_link: Option<String>,
+    /// With a URDF: the link whose frame is the flange F_7.
+    #[arg(long, value_name = "LINK")]
+    pub tip_link: Option<String>,
+}
 
 pub fn run(a: &RobotShowArgs) -> Result<ExitCode> {
     // The robot is named by --show here, not --robot.

@@ -1,18 +1,53 @@
 //! `m16ib dynamics`: the joint torques of a trajectory file and its limits verdict.
 
+use clap::{Args, ValueEnum};
 use std::path::Path;
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use m16ib_core::dynamics::{dynamics, read_trajectory, SampleRates};
-use m16ib_core::{csv, Error, Result};
+use m16ib_core::jobs::dynamics::{dynamics, read_trajectory, SampleRates};
+use m16ib_core::{io::csv, Error, Result};
 
-use clap::ValueEnum;
-
-use crate::args::{DynamicsArgs, SampleRatesArg};
+use crate::args::{DrivesArgs, LimitsArgs, RobotArgs, VisualArgs};
 use crate::outputs;
 use crate::robot_arg::load_robot;
 use crate::verdict;
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct DynamicsArgs {
+    /// The trajectory: a .trj file (the report's format), or a .csv as `lift` writes it.
+    #[arg(long, value_name = "FILE")]
+    pub trj: PathBuf,
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// How joint rates and accelerations are obtained from the samples.
+    #[arg(long, value_enum, default_value_t = SampleRatesArg::Central)]
+    pub rates: SampleRatesArg,
+    /// Output folder (created if needed); receives STEM.csv, STEM.mcap, STEM.layout.json and plots/ (STEM: the input file's stem).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub limits: LimitsArgs,
+    #[command(flatten)]
+    pub drives: DrivesArgs,
+    #[command(flatten)]
+    pub visuals: VisualArgs,
+}
+
+/// `dynamics --rates` choices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SampleRatesArg {
+    /// Second-order central differences, second-order one-sided at both ends.
+    Central,
+    /// Backward differences (the report's Annex), first order.
+    Backward,
+    /// Backward differences and a 4-tap moving average (as the report plots them).
+    BackwardFiltered,
+    /// The qd and qdd columns of the input CSV.
+    File,
+}
 
 pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let started = Instant::now();

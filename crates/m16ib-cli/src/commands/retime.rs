@@ -1,16 +1,46 @@
 //! `m16ib retime`: the fastest motion along a trajectory's path (TOPP-RA).
 
+use clap::Args;
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use m16ib_core::dynamics::read_trajectory;
-use m16ib_core::retime::{retime, RetimeSpec};
-use m16ib_core::{csv, trj, Result};
+use m16ib_core::jobs::dynamics::read_trajectory;
+use m16ib_core::jobs::retime::{retime, RetimeSpec};
+use m16ib_core::{io::csv, io::trj, Result};
 
-use crate::args::RetimeArgs;
+use crate::args::{finite_f64, DrivesArgs, LimitsArgs, RobotArgs, VisualArgs};
 use crate::outputs;
 use crate::robot_arg::load_robot;
 use crate::verdict;
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct RetimeArgs {
+    /// The path: a .trj file or a CSV as `lift` writes it; its joint samples, interpolated
+    /// by a natural cubic spline at chord-length knots.
+    #[arg(long, value_name = "FILE")]
+    pub trj: PathBuf,
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Grid intervals of TOPP-RA (default: doubled from 100 until the duration changes by
+    /// less than 0.1 %).
+    #[arg(long, value_name = "N")]
+    pub grid: Option<usize>,
+    /// Largest sample period of the output (s) [default: the input's].
+    #[arg(long, value_name = "S", value_parser = finite_f64, allow_hyphen_values = true)]
+    pub dt: Option<f64>,
+    /// Output folder (created if needed); receives STEM.retimed.csv, .trj, .summary.json,
+    /// .mcap, .layout.json and plots/ (STEM: the input file's stem).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub limits: LimitsArgs,
+    #[command(flatten)]
+    pub drives: DrivesArgs,
+    #[command(flatten)]
+    pub visuals: VisualArgs,
+}
 
 pub fn run(a: &RetimeArgs) -> Result<ExitCode> {
     let started = Instant::now();
@@ -47,7 +77,7 @@ pub fn run(a: &RetimeArgs) -> Result<ExitCode> {
     say!(
         "  TOPP-RA on {} grid intervals ({}); {} samples at dt {} s",
         r.profile.u.len(),
-        crate::lift_cmd::slowdown_note(r.slowdown),
+        crate::commands::lift::slowdown_note(r.slowdown),
         traj.len(),
         traj.dt
     );

@@ -1,14 +1,31 @@
 //! `m16ib urdf`: the built-in model, or a `--robot` (a DH robot file), as a URDF, for other tools.
 
+use clap::Args;
 use std::io::Write;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-use m16ib_core::output::write_atomic;
-use m16ib_core::urdf_export::to_urdf_string;
+use m16ib_core::io::output::write_atomic;
+use m16ib_core::io::urdf_export::to_urdf_string;
 use m16ib_core::{Error, Payload, Result};
 
-use crate::args::UrdfArgs;
+use crate::args::finite_f64;
 use crate::robot_arg::robot_from;
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct UrdfArgs {
+    /// The robot to convert: a DH robot file (.json), a URDF or a built-in robot's name
+    /// [default: the built-in M-16iB].
+    #[arg(long, value_name = "FILE.json|NAME")]
+    pub robot: Option<PathBuf>,
+    /// Payload mass (kg), a point mass rigidly attached at tool0 (the report's F_7).
+    #[arg(long, value_name = "KG", default_value_t = 0.0, value_parser = finite_f64, allow_hyphen_values = true)]
+    pub mass: f64,
+    /// Output file (written atomically); standard output when absent.
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
 
 pub fn run(a: &UrdfArgs) -> Result<ExitCode> {
     let (robot, _) = robot_from(a.robot.as_deref(), None, None, Payload::point(a.mass)?)?;

@@ -1,28 +1,78 @@
 //! `m16ib sweep`: `lift` at every point of a payload × height × time grid
-//! ([`m16ib_core::sweep`]), on every core; `DIR/sweep.csv` and the heat maps
+//! ([`m16ib_core::jobs::sweep`]), on every core; `DIR/sweep.csv` and the heat maps
 //! `DIR/plots/sweep_*.png`, written all or nothing. A progress bar on standard
 //! error when it is a terminal; Ctrl-C stops the sweep after the points under
 //! way and writes nothing (exit 130).
 
+use clap::Args;
 use std::io::IsTerminal;
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use m16ib_core::error::Number;
-use m16ib_core::lift::LiftSpec;
-use m16ib_core::path::LinePath;
-use m16ib_core::sweep::{self, Axis, Row, SweepSpec, Times};
-use m16ib_core::{presets, Error, Result};
+use m16ib_core::jobs::lift::LiftSpec;
+use m16ib_core::jobs::sweep::{self, Axis, Row, SweepSpec, Times};
+use m16ib_core::math::error::Number;
+use m16ib_core::timing::path::LinePath;
+use m16ib_core::{model::presets, Error, Result};
 use m16ib_viz::{heat_map_png, HeatMap};
 use nalgebra::{Vector3, Vector6};
 
-use crate::args::{LimitsArgs, RobotArgs, SweepArgs};
-use crate::lift_cmd::DEFAULT_TIME;
+use crate::args::{inertia6, vec3, DrivesArgs, LimitsArgs, PathArgs, RobotArgs};
+use crate::commands::lift::DEFAULT_TIME;
 use crate::outputs;
 use crate::robot_arg::{load_robot, payload, robot_from};
 use crate::verdict;
+
+/// `m16ib sweep`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct SweepArgs {
+    /// Payload masses (kg): a list `a,b,c` or a range `start:stop:step` (stop included when it
+    /// falls on the grid).
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
+    pub mass: String,
+    /// Heights (m): a list or a range, as --mass.
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
+    pub height: String,
+    /// Durations (s): a list or a range, as --mass; or `min`: the shortest duration at each
+    /// payload and height (as `lift --time min`).
+    #[arg(long, value_name = "SPEC|min", allow_hyphen_values = true)]
+    pub time: String,
+    #[command(flatten)]
+    pub path: PathArgs,
+    /// The robot, as for `lift --robot`.
+    #[arg(long = "robot", value_name = "FILE.urdf|FILE.json|NAME")]
+    pub urdf: Option<PathBuf>,
+    /// With a URDF --robot: the link the chain starts from.
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub base_link: Option<String>,
+    /// With a URDF --robot: the link whose frame is the flange F_7.
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub tip_link: Option<String>,
+    /// The payload's centre of mass in F_7 (m), as for `lift`.
+    #[arg(long, value_name = "X,Y,Z", value_parser = vec3, allow_hyphen_values = true)]
+    pub payload_com: Option<[f64; 3]>,
+    /// The payload's inertia about its centre of mass (kg·m²), as for `lift`.
+    #[arg(long, value_name = "IXX,IYY,IZZ[,IXY,IXZ,IYZ]", value_parser = inertia6, allow_hyphen_values = true)]
+    pub payload_inertia: Option<[f64; 6]>,
+    /// JSON limits file, as for `lift --limits`.
+    #[arg(long, value_name = "FILE")]
+    pub limits: Option<PathBuf>,
+    #[command(flatten)]
+    pub drives: DrivesArgs,
+    /// Threads [default: every core].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    pub jobs: Option<u32>,
+    /// Output folder (created if needed); receives sweep.csv and plots/sweep_*.png.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+    /// Do not write the heat maps.
+    #[arg(long)]
+    pub no_plots: bool,
+}
 
 /// Set by the SIGINT handler.
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);

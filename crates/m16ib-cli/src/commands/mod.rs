@@ -1,0 +1,10 @@
+//! One module per command, each with its own arguments and its `run`.
+
+pub mod dynamics;
+pub mod ik;
+pub mod lift;
+pub mod retime;
+pub mod robot;
+pub mod simulate;
+pub mod sweep;
+pub mod urdf;
