@@ -1,4 +1,4 @@
-"""The coefficients of trig::atan2's polynomial (crates/m16ib-core/src/trig.rs).
+"""The coefficients of trig::atan2's polynomial (crates/m16ib-core/src/math/trig.rs).
 
     python3 scripts/atan-coefficients.py      # needs mpmath (pip install mpmath)
 

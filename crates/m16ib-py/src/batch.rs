@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 /// Batches with at least this many states are split across the rayon pool:
 /// the core's threshold, one number for every batch call.
-pub use m16ib_core::batch::PARALLEL_THRESHOLD;
+pub use m16ib_core::dynamics::batch::PARALLEL_THRESHOLD;
 /// States per parallel task.
 const CHUNK: usize = 1024;
 

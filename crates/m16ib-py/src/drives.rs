@@ -3,8 +3,8 @@
 
 use std::path::PathBuf;
 
-use m16ib_core::drives::Drives;
-use m16ib_core::drives_file::{read_drives, RAD_S_PER_RPM};
+use m16ib_core::io::drives_file::{read_drives, RAD_S_PER_RPM};
+use m16ib_core::model::drives::Drives;
 use m16ib_core::NJ;
 use pyo3::prelude::*;
 

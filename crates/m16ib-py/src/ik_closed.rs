@@ -2,8 +2,8 @@
 //! `Robot.ik_nearest`, `Robot.ik_all_batch` (the methods in `robot.rs` call
 //! these) and the `IkSolution` they return.
 
-use m16ib_core::ik_closed::ClosedSolution;
-use m16ib_core::pose::{is_proper, pose as make_pose};
+use m16ib_core::kinematics::ik_closed::ClosedSolution;
+use m16ib_core::math::pose::{is_proper, pose as make_pose};
 use m16ib_core::{Pose, Robot};
 use nalgebra::Matrix4;
 use numpy::{PyArray1, PyArrayMethods};

@@ -65,8 +65,8 @@ fn m16ib_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_grid, m)?)?;
     m.add("IkError", py.get_type::<IkError>())?;
-    m.add("REPORT_Q0", m16ib_core::presets::m16ib::REPORT_Q0)?;
-    let qf = m16ib_core::presets::m16ib::report_orientation();
+    m.add("REPORT_Q0", m16ib_core::model::presets::m16ib::REPORT_Q0)?;
+    let qf = m16ib_core::model::presets::m16ib::report_orientation();
     let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| qf[(i, j)]));
     m.add("REPORT_ORIENTATION", rows)?;
     m.add("PARALLEL_THRESHOLD", batch::PARALLEL_THRESHOLD)?;

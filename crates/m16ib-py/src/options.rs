@@ -1,17 +1,20 @@
 //! Keyword arguments to core settings: [`IkOptions`], [`TaskSelection`],
-//! [`RateMethod`], [`SampleRates`]. Every bad value is a `ValueError` naming the argument; an
+//! [`RateMethod`], [`SampleRates`], [`Limits`]. Every bad value is a `ValueError` naming the argument; an
 //! unknown keyword is a `TypeError`, as Python's own.
 
-use m16ib_core::dynamics::SampleRates;
-use m16ib_core::ik::{IkOptions, TaskSelection};
-use m16ib_core::lift::LiftSpec;
-use m16ib_core::path::LinePath;
-use m16ib_core::rates::RateMethod;
+use m16ib_core::jobs::dynamics::SampleRates;
+use m16ib_core::jobs::lift::LiftSpec;
+use m16ib_core::jobs::limits::{parse_limits, read_limits, Limits};
+use m16ib_core::kinematics::ik::{IkOptions, TaskSelection};
+use m16ib_core::kinematics::rates::RateMethod;
+use m16ib_core::timing::path::LinePath;
+use m16ib_core::Robot;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyString};
 
 use crate::arrays::{matrix3, value_error, vector3, vector6};
+use crate::core_error;
 
 /// The IK keyword arguments, in the order of [`IkOptions`]'s fields.
 pub const IK_OPTIONS: [&str; 7] = [
@@ -141,7 +144,7 @@ pub fn ik_options(kwargs: Option<&Bound<'_, PyDict>>, function: &str, allowed: &
             }
         }
     }
-    o.validate().map_err(crate::core_error)?;
+    o.validate().map_err(core_error)?;
     Ok(o)
 }
 
@@ -169,7 +172,7 @@ pub fn lift_spec(
     if let Some(d) = direction {
         // Normalised, as the CLI's --direction.
         let d = vector3(d, "direction")?;
-        spec.path.direction = LinePath::unit_direction(d.into()).map_err(crate::core_error)?;
+        spec.path.direction = LinePath::unit_direction(d.into()).map_err(core_error)?;
     }
     if let Some(o) = orientation {
         spec.path.orientation = matrix3(o, "orientation")?;
@@ -182,4 +185,24 @@ pub fn lift_spec(
     }
     spec.ik = ik_options(options, function, &[])?;
     Ok(spec)
+}
+
+/// `limits=`: None (the robot's ranges and speeds), a path to a limits file,
+/// or a dict with the limits file's keys (docs/dynamics.md).
+pub fn limits_arg(py: Python<'_>, robot: &Robot, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Limits> {
+    let defaults = Limits::from_robot(robot);
+    let Some(obj) = obj else {
+        return Ok(defaults);
+    };
+    if obj.is_instance_of::<PyDict>() {
+        let text: String = PyModule::import(py, "json")?
+            .call_method1("dumps", (obj,))
+            .map_err(|e| value_error("limits", format!("cannot be written as JSON ({e})")))?
+            .extract()?;
+        return parse_limits(&text, defaults).map_err(|e| value_error("limits", e));
+    }
+    let path: std::path::PathBuf = obj.extract().map_err(|_| {
+        value_error("limits", "expected None, a dict of the limits file's keys, or a path to a limits file")
+    })?;
+    py.detach(|| read_limits(&path, defaults)).map_err(core_error)
 }

@@ -1,6 +1,6 @@
 //! `m16ib.Payload`: the core's [`Payload`], a rigid body carried at the flange.
 
-use m16ib_core::consts::MAX_MASS;
+use m16ib_core::math::consts::MAX_MASS;
 use m16ib_core::Payload;
 use nalgebra::{Matrix3, Vector3};
 use numpy::PyArray1;

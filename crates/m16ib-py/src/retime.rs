@@ -1,37 +1,12 @@
-//! `m16ib.retime`: the core's [`retime`] (TOPP-RA along a trajectory's path),
-//! and the `limits=` argument it shares with `lift(time="min")`.
+//! `m16ib.retime`: the core's [`retime`] (TOPP-RA along a trajectory's path).
 
-use m16ib_core::limits::{parse_limits, read_limits, Limits};
-use m16ib_core::retime::{retime as core_retime, RetimeSpec};
-use m16ib_core::Robot;
+use m16ib_core::jobs::retime::{retime as core_retime, RetimeSpec};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
-use crate::arrays::value_error;
 use crate::core_error;
 use crate::drives::PyDrives;
-use crate::options::{count, real};
+use crate::options::{count, limits_arg, real};
 use crate::trajectory::PyTrajectory;
-
-/// `limits=`: None (the robot's ranges and speeds), a path to a limits file,
-/// or a dict with the limits file's keys (docs/dynamics.md).
-pub fn limits_arg(py: Python<'_>, robot: &Robot, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Limits> {
-    let defaults = Limits::from_robot(robot);
-    let Some(obj) = obj else {
-        return Ok(defaults);
-    };
-    if obj.is_instance_of::<PyDict>() {
-        let text: String = PyModule::import(py, "json")?
-            .call_method1("dumps", (obj,))
-            .map_err(|e| value_error("limits", format!("cannot be written as JSON ({e})")))?
-            .extract()?;
-        return parse_limits(&text, defaults).map_err(|e| value_error("limits", e));
-    }
-    let path: std::path::PathBuf = obj.extract().map_err(|_| {
-        value_error("limits", "expected None, a dict of the limits file's keys, or a path to a limits file")
-    })?;
-    py.detach(|| read_limits(&path, defaults)).map_err(core_error)
-}
 
 /// The fastest motion along the path of `traj`, by TOPP-RA (Pham & Pham 2018),
 /// as `m16ib retime`: the joint path through its samples (a natural cubic

@@ -2,7 +2,7 @@
 //! arrays. Batches ((N, 6) inputs) run in Rust with the GIL released, across
 //! the rayon pool for large N.
 
-use m16ib_core::consts::MAX_MASS;
+use m16ib_core::math::consts::MAX_MASS;
 use m16ib_core::{Payload, Robot};
 use m16ib_core::{NJ, NM};
 use nalgebra::{Matrix3, Vector3, Vector6};
@@ -18,10 +18,6 @@ use crate::batch::{checked_chunks, row, BadRow, Stop};
 use crate::core_error;
 use crate::options::{ik_options, real};
 
-/// The FANUC M-16iB with a payload at the flange: kinematics, IK and inverse dynamics.
-///
-/// Build one with `Robot.m16ib(payload=2.0)`. Units: m, kg, rad, s, N·m.
-/// Arrays of joint values have shape (6,) for one state or (N, 6) for N states.
 /// `robot` after its inertia check: a `UserWarning` per non-physical body, or under `strict` a ValueError.
 fn checked(py: Python<'_>, robot: Robot, strict: bool) -> PyResult<PyRobot> {
     let violations = robot.inertia_violations();
@@ -44,6 +40,12 @@ fn checked(py: Python<'_>, robot: Robot, strict: bool) -> PyResult<PyRobot> {
     Ok(PyRobot { robot, payload })
 }
 
+/// A serial arm with a payload at the flange (the FANUC M-16iB of the report, a
+/// URDF or DH arm): kinematics, IK, inverse and forward dynamics.
+///
+/// Build one with `Robot.m16ib(payload=2.0)`, `Robot.from_urdf(path)`,
+/// `Robot.from_dh(rows, ...)` or `Robot.from_file(path)`. Units: m, kg, rad, s, N·m.
+/// Arrays of joint values have shape (6,) for one state or (N, 6) for N states.
 #[pyclass(name = "Robot", module = "m16ib", frozen)]
 pub struct PyRobot {
     pub robot: Robot,
@@ -294,7 +296,7 @@ impl PyRobot {
         payload: Option<&Bound<'_, PyAny>>,
         strict: bool,
     ) -> PyResult<Self> {
-        use m16ib_core::dh_table::{DhConvention, DhJoint};
+        use m16ib_core::model::dh_table::{DhConvention, DhJoint};
         let convention = match convention {
             "standard" => DhConvention::Standard,
             "modified" => DhConvention::Modified,
@@ -354,7 +356,7 @@ impl PyRobot {
             qd_max: speed[i],
             link: links[i],
         });
-        let g = gravity.map_or(Ok(Vector3::new(0.0, 0.0, -9.81)), |g| vector3(g, "gravity"))?;
+        let g = gravity.map_or(Ok(Vector3::new(0.0, 0.0, -m16ib_core::math::consts::G)), |g| vector3(g, "gravity"))?;
         let mass = payload.map(|p| real(p, "payload")).transpose()?.unwrap_or(0.0);
         let point = Payload::point(mass).map_err(core_error)?;
         let robot =
@@ -383,7 +385,7 @@ impl PyRobot {
     ) -> PyResult<Self> {
         let mass = payload.map(|p| real(p, "payload")).transpose()?.unwrap_or(0.0);
         let point = Payload::point(mass).map_err(core_error)?;
-        let file = m16ib_core::robot_file::read_robot_file(&path).map_err(core_error)?;
+        let file = m16ib_core::io::robot_file::read_robot_file(&path).map_err(core_error)?;
         checked(py, file.robot(point).map_err(core_error)?, strict)
     }
 
@@ -672,7 +674,7 @@ impl PyRobot {
             "rnea",
             &[NJ],
             |r, [q, qd, qdd]| r.rnea(q, qd, qdd).into(),
-            Some(|r, [x, xd, xdd], o| m16ib_core::batch::rnea_batch(r, x, xd, xdd, o, 1)),
+            Some(|r, [x, xd, xdd], o| m16ib_core::dynamics::batch::rnea_batch(r, x, xd, xdd, o, 1)),
         )
     }
 
@@ -762,7 +764,7 @@ impl PyRobot {
             "mass_matrix",
             &[NJ, NJ],
             |r, [q]| rows6(&r.mass_matrix(q)),
-            Some(|r, [x], o| m16ib_core::batch::mass_matrix_batch(r, x, o, 1)),
+            Some(|r, [x], o| m16ib_core::dynamics::batch::mass_matrix_batch(r, x, o, 1)),
         )
     }
 
@@ -841,7 +843,7 @@ impl PyRobot {
             "forward_dynamics",
             &[NJ],
             |r, [q, qd, tau]| r.forward_dynamics(q, qd, tau).into(),
-            Some(|r, [x, xd, t], o| m16ib_core::batch::forward_dynamics_batch(r, x, xd, t, o, 1)),
+            Some(|r, [x, xd, t], o| m16ib_core::dynamics::batch::forward_dynamics_batch(r, x, xd, t, o, 1)),
         )
     }
 

@@ -2,8 +2,8 @@
 //! the GIL released, its table as columns; and `sweep_grid`, the grid's axes as the sweep reads
 //! them (for `m16ib.distributed`).
 
-use m16ib_core::sweep::{self as core, Axis, Cell, SweepSpec, Times};
-use m16ib_core::{presets, Error, Payload, Robot};
+use m16ib_core::jobs::sweep::{self as core, Axis, Cell, SweepSpec, Times};
+use m16ib_core::{model::presets, Error, Payload, Robot};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
@@ -119,7 +119,7 @@ pub fn sweep<'py>(
         .collect::<Result<Vec<Robot>, Error>>()
         .map_err(core_error)?;
     let limits = match robots.first() {
-        Some(r) => crate::retime::limits_arg(py, r, limits)?,
+        Some(r) => crate::options::limits_arg(py, r, limits)?,
         None => return Err(value_error("mass", "needs at least one value")),
     };
     if jobs == Some(0) {

@@ -4,14 +4,14 @@
 
 use std::path::PathBuf;
 
-use m16ib_core::drives::Drives;
-use m16ib_core::dynamics::{read_trajectory, SampleRates};
-use m16ib_core::limits::Limits;
-use m16ib_core::simulate::{Gains, SimOptions, DEFAULT_BANDWIDTH_HZ, DEFAULT_SUBSTEPS};
-use m16ib_core::summary::Summary;
-use m16ib_core::summary_json;
+use m16ib_core::jobs::dynamics::{read_trajectory, SampleRates};
+use m16ib_core::jobs::limits::Limits;
+use m16ib_core::jobs::simulate::{Gains, SimOptions, DEFAULT_BANDWIDTH_HZ, DEFAULT_SUBSTEPS};
+use m16ib_core::jobs::summary::Summary;
+use m16ib_core::jobs::summary_json;
+use m16ib_core::model::drives::Drives;
 use m16ib_core::NJ;
-use m16ib_core::{csv, output, trj, Payload, Robot, Trajectory};
+use m16ib_core::{io::csv, io::output, io::trj, Payload, Robot, Trajectory};
 use m16ib_viz::McapOptions;
 use nalgebra::Vector6;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
@@ -31,7 +31,7 @@ const DEFAULT_MASS: f64 = 2.0;
 /// The robot `lift` plans with by default: the built-in M-16iB carrying a
 /// [`DEFAULT_MASS`] point mass at its flange (the CLI's default robot and `--mass 2`).
 fn default_robot() -> PyResult<Robot> {
-    Ok((m16ib_core::presets::default_preset().robot)(Payload::point(DEFAULT_MASS).map_err(core_error)?))
+    Ok((m16ib_core::model::presets::default_preset().robot)(Payload::point(DEFAULT_MASS).map_err(core_error)?))
 }
 
 /// A sampled joint trajectory with its torques, as `lift`, `dynamics` and
@@ -448,16 +448,16 @@ pub fn lift(
         spec.path.duration = real(t, "time")?;
     }
     let robot = match &robot {
-        None => (m16ib_core::presets::default_preset().robot)(Payload::point(mass).map_err(core_error)?),
+        None => (m16ib_core::model::presets::default_preset().robot)(Payload::point(mass).map_err(core_error)?),
         // The payload the robot carries plus the point mass at O_7.
         Some(r) => r.robot.with_point_mass(mass).map_err(core_error)?,
     };
     let drives = drives.map(|d| d.drives);
     let traj = if shortest {
-        let limits = crate::retime::limits_arg(py, &robot, limits)?;
+        let limits = crate::options::limits_arg(py, &robot, limits)?;
         spec.path.validate().map_err(core_error)?;
         let samples = spec.path.len() - 1;
-        py.detach(|| m16ib_core::min_time::shortest_lift(&robot, &spec, &limits, drives.as_ref(), 0.0, samples))
+        py.detach(|| m16ib_core::jobs::min_time::shortest_lift(&robot, &spec, &limits, drives.as_ref(), 0.0, samples))
             .map_err(core_error)?
             .traj
     } else {
@@ -467,7 +467,7 @@ pub fn lift(
                 "is used with time=\"min\" only (the summary judges against the robot's limits)",
             ));
         }
-        py.detach(|| m16ib_core::lift::lift(&robot, &spec)).map_err(core_error)?
+        py.detach(|| m16ib_core::jobs::lift::lift(&robot, &spec)).map_err(core_error)?
     };
     PyTrajectory::with_drives(py, robot, traj, drives)
 }
@@ -544,7 +544,7 @@ pub fn simulate(
     let robot = traj.robot_or_default()?;
     robot.check_dynamics().map_err(core_error)?;
     // With drives: the rotors' inertia joins the arm's, their torque the plan's feed-forward.
-    let geared = drives.map(|d| m16ib_core::simulate::geared(&robot, &traj.traj, &d.drives)).transpose();
+    let geared = drives.map(|d| m16ib_core::jobs::simulate::geared(&robot, &traj.traj, &d.drives)).transpose();
     let (robot, geared_plan) = match geared.map_err(core_error)? {
         Some((r, p)) => (r, Some(p)),
         None => (robot, None),
@@ -559,7 +559,7 @@ pub fn simulate(
         Gains { kp: kp.unwrap_or(default.kp), kd: kd.unwrap_or(default.kd) }
     };
     let opts = SimOptions { gains, substeps };
-    let sim = py.detach(|| m16ib_core::simulate::simulate(&robot, plan, &opts)).map_err(core_error)?;
+    let sim = py.detach(|| m16ib_core::jobs::simulate::simulate(&robot, plan, &opts)).map_err(core_error)?;
     let mut out = PyTrajectory::new(py, Some(robot), sim.traj)?;
     out.err = Some(frozen_rows(py, &sim.err)?);
     Ok(out)
@@ -628,9 +628,9 @@ pub fn dynamics(
     let traj = match &source {
         Source::Given(t) => {
             let input = &t.get().traj;
-            py.detach(|| m16ib_core::dynamics::dynamics(&robot, input, rates))
+            py.detach(|| m16ib_core::jobs::dynamics::dynamics(&robot, input, rates))
         }
-        Source::File(p) => py.detach(|| m16ib_core::dynamics::dynamics(&robot, &read_trajectory(p)?, rates)),
+        Source::File(p) => py.detach(|| m16ib_core::jobs::dynamics::dynamics(&robot, &read_trajectory(p)?, rates)),
     }
     .map_err(core_error)?;
     PyTrajectory::with_drives(py, robot, traj, drives.map(|d| d.drives))

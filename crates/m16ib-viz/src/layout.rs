@@ -55,7 +55,7 @@ fn layout_of(robot: &Robot, plan: bool) -> Value {
     let mut v = json!({
         "configById": {
             "3D!m16ib": {
-                "foxglovePanelTitle": m16ib_core::presets::title(robot),
+                "foxglovePanelTitle": m16ib_core::model::presets::title(robot),
                 "followTf": robot.names().base,
                 "followMode": "follow-pose",
                 "cameraState": {

@@ -20,7 +20,7 @@
 //! bindings alike:
 //!
 //! ```
-//! use m16ib_core::{lift::{lift, LiftSpec}, Robot};
+//! use m16ib_core::{jobs::lift::{lift, LiftSpec}, Robot};
 //! let robot = Robot::m16ib(2.0);
 //! let traj = lift(&robot, &LiftSpec::default()).unwrap();
 //! let bytes = m16ib_viz::mcap::mcap_bytes(&robot, &traj, &Default::default()).unwrap();

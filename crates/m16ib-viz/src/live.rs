@@ -9,7 +9,7 @@
 //! clock's at each sample's due time.
 //!
 //! ```no_run
-//! use m16ib_core::{lift::{lift, LiftSpec}, Robot};
+//! use m16ib_core::{jobs::lift::{lift, LiftSpec}, Robot};
 //! let robot = Robot::m16ib(2.0);
 //! let traj = lift(&robot, &LiftSpec::default()).unwrap();
 //! let mut live = m16ib_viz::live::Live::start(m16ib_viz::live::DEFAULT_ADDRESS, 1.0, &robot, &traj, None, None).unwrap();
@@ -24,7 +24,7 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use foxglove::websocket::{ChannelView, Client, ServerListener};
 use foxglove::{Context, WebSocketServerHandle};
-use m16ib_core::drives::Drives;
+use m16ib_core::model::drives::Drives;
 use m16ib_core::{Error, Result, Robot, Trajectory};
 
 use crate::mcap::McapOptions;

@@ -19,7 +19,7 @@
 use std::collections::BTreeMap;
 use std::io::{Cursor, Seek, Write};
 
-use m16ib_core::drives::Drives;
+use m16ib_core::model::drives::Drives;
 use m16ib_core::{Error, Result, Trajectory};
 use m16ib_core::{Robot, NJ};
 
@@ -59,7 +59,7 @@ fn robot_description(robot: &Robot) -> String {
     let form = if robot.dh().is_some() { "DH chain" } else { "general chain" };
     format!(
         "{} ({form}), base '{}', tip '{}'",
-        m16ib_core::presets::title(robot),
+        m16ib_core::model::presets::title(robot),
         robot.names().base,
         robot.names().tip
     )
@@ -116,14 +116,14 @@ pub fn write_log<W: Write + Seek + Send + 'static>(
 }
 
 /// Writes the log of [`mcap_bytes`] to `path`, streamed into a temporary file
-/// renamed into place at the end ([`m16ib_core::output`]: nothing is left on failure).
+/// renamed into place at the end ([`m16ib_core::io::output`]: nothing is left on failure).
 pub fn write_mcap(
     path: impl AsRef<std::path::Path>,
     robot: &Robot,
     traj: &Trajectory,
     opts: &McapOptions,
 ) -> Result<()> {
-    let mut staged = m16ib_core::output::Staged::new();
+    let mut staged = m16ib_core::io::output::Staged::new();
     staged.add_owned(path, |w| write_log(w, robot, traj, None, opts))?;
     staged.commit().map(drop)
 }

@@ -12,9 +12,9 @@
 //! link_{i+1} in link_i is D_i · Rz(θ_{i+1}), exactly what a revolute joint of
 //! a URDF does, and `tool0` = link_6 · D_6 is F_7, the flange where the block sits.
 
-use m16ib_core::fk::frames;
-use m16ib_core::jacobian::{jacobian, jacobian_dot_qdot};
-use m16ib_core::rnea::{inverse_dynamics, MemberState};
+use m16ib_core::dynamics::rnea::{inverse_dynamics, MemberState};
+use m16ib_core::kinematics::fk::frames;
+use m16ib_core::kinematics::jacobian::{jacobian, jacobian_dot_qdot};
 use m16ib_core::{Error, Result, Trajectory};
 use m16ib_core::{Pose, Robot, NJ, NM};
 use nalgebra::{Rotation3, Translation3, Vector3, Vector6};
@@ -84,7 +84,7 @@ pub fn end_effector(robot: &Robot, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Ve
     let twist = j * qd;
     let accel = j * qdd + jacobian_dot_qdot(robot, q, qd);
     EndEffector {
-        pose: m16ib_core::fk::fk(robot, q),
+        pose: m16ib_core::kinematics::fk::fk(robot, q),
         velocity: twist.fixed_rows::<3>(3).into_owned(),
         acceleration: accel.fixed_rows::<3>(3).into_owned(),
         angular_velocity: twist.fixed_rows::<3>(0).into_owned(),

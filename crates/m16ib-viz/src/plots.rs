@@ -13,8 +13,8 @@
 
 use std::path::{Path, PathBuf};
 
-use m16ib_core::drives::Drives;
-use m16ib_core::output::Staged;
+use m16ib_core::io::output::Staged;
+use m16ib_core::model::drives::Drives;
 use m16ib_core::{Error, Result, Trajectory};
 use m16ib_core::{Robot, NJ};
 use nalgebra::Vector3;
@@ -377,7 +377,7 @@ pub fn figures(robot: &Robot, traj: &Trajectory) -> Result<Vec<Figure>> {
     check_trajectory(traj)?;
     let subtitle = format!(
         "{}, {} kg payload, {} samples at dt = {} s",
-        m16ib_core::presets::title(robot),
+        m16ib_core::model::presets::title(robot),
         robot.members()[NJ].mass,
         traj.len(),
         traj.dt
@@ -470,7 +470,7 @@ pub fn tracking_error_figure(robot: &Robot, t: &[f64], err: &[nalgebra::Vector6<
             "needs one finite error per time",
         ));
     }
-    let subtitle = format!("{}, {} samples", m16ib_core::presets::title(robot), t.len());
+    let subtitle = format!("{}, {} samples", m16ib_core::model::presets::title(robot), t.len());
     let c = time_chart("Tracking error q_ref − q", &subtitle, "error (rad)", t, &joint_series(robot, err));
     Ok(Figure { file_name: "tracking_error.png", title: "Tracking error", png: c.to_png()? })
 }
@@ -499,7 +499,7 @@ pub fn motor_operating_points_figure(robot: &Robot, traj: &Trajectory, drives: &
     let mut c = Canvas::new(WIDTH, HEIGHT, WHITE);
     let subtitle = format!(
         "{}, {} kg payload, {n} samples; dashed: rated torque, solid: peak torque, vertical: top speed",
-        m16ib_core::presets::title(robot),
+        m16ib_core::model::presets::title(robot),
         robot.members()[NJ].mass
     );
     heading(&mut c, "Motor operating points", &subtitle, 0.0, WIDTH as f64);
@@ -585,7 +585,7 @@ pub fn phase_plane_figure(robot: &Robot, s: &[f64], x: &[f64], x_max: &[f64], du
             y: x_max.iter().map(|v| if v.is_finite() { v.max(0.0).sqrt().min(cap) } else { cap }).collect(),
         },
     ];
-    let subtitle = format!("{}, {n} grid points, {duration:.4} s", m16ib_core::presets::title(robot));
+    let subtitle = format!("{}, {n} grid points, {duration:.4} s", m16ib_core::model::presets::title(robot));
     let c = line_chart("Phase plane: path speed against path parameter", &subtitle, "s", "ds/dt (1/s)", s, &series);
     Ok(Figure { file_name: "fig14_phase_plane.png", title: "Phase plane", png: c.to_png()? })
 }
@@ -726,7 +726,7 @@ pub fn heat_map_png(map: &HeatMap) -> Result<Vec<u8>> {
     }
     c.rect(snap(l), snap(top), snap(r), snap(bot), BLACK);
     // Axis labels at the cell centres, at most about ten per axis.
-    let label = |v: f64| format!("{}", m16ib_core::error::Number(v));
+    let label = |v: f64| format!("{}", m16ib_core::math::error::Number(v));
     for ix in (0..nx).step_by(nx.div_ceil(10)) {
         let xp = snap(l + (ix as f64 + 0.5) * cw);
         c.polyline(&[(xp, bot), (xp, bot + 6.0)], 1.0, BLACK, &[]);

@@ -29,7 +29,7 @@ use foxglove::messages::{
     Timestamp, Vector3 as FoxVector3,
 };
 use foxglove::{Channel, Context, Encode};
-use m16ib_core::drives::Drives;
+use m16ib_core::model::drives::Drives;
 use m16ib_core::{Error, Result, Trajectory};
 use m16ib_core::{Pose, Robot, NJ, NM};
 use nalgebra::{UnitQuaternion, Vector3};

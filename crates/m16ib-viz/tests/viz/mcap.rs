@@ -8,9 +8,9 @@ use std::collections::BTreeMap;
 
 use foxglove::messages::{FrameTransforms, JointStates, PoseInFrame, SceneUpdate};
 use foxglove::Encode;
-use m16ib_core::consts::{G, NJ};
-use m16ib_core::fk::{fk, frames};
-use m16ib_core::lift::{lift, LiftSpec};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
+use m16ib_core::kinematics::fk::{fk, frames};
+use m16ib_core::math::consts::{G, NJ};
 use m16ib_core::Pose;
 use m16ib_core::{Error, Robot, Trajectory};
 use m16ib_viz::mcap::{log_time, mcap_bytes, topics, McapOptions, DEFAULT_START_NS};
@@ -361,7 +361,7 @@ fn counts_and_timestamps_follow_the_samples() {
 fn a_different_recording_start_shifts_every_time() {
     let robot = Robot::m16ib(2.0);
     let spec = LiftSpec {
-        path: m16ib_core::path::LinePath { duration: 1.0, dt: 0.1, ..Default::default() },
+        path: m16ib_core::timing::path::LinePath { duration: 1.0, dt: 0.1, ..Default::default() },
         ..Default::default()
     };
     let traj = lift(&robot, &spec).unwrap();
@@ -570,7 +570,7 @@ fn the_log_grows_linearly_with_the_samples() {
     // 19 MB, the scenes 16-fold); now 3.96-fold.
     let robot = Robot::m16ib(2.0);
     let traj = |duration: f64| {
-        let path = m16ib_core::path::LinePath { duration, dt: 0.04, ..Default::default() };
+        let path = m16ib_core::timing::path::LinePath { duration, dt: 0.04, ..Default::default() };
         lift(&robot, &LiftSpec { path, ..Default::default() }).unwrap()
     };
     let (short, long) = (traj(10.0), traj(40.0));
@@ -671,7 +671,7 @@ fn the_layout_plots_fields_that_the_log_has() {
 fn a_robot_from_a_urdf_is_logged_under_its_own_names() {
     // The M-16iB's URDF with every link and joint renamed: the log, the layout and the
     // scene must name them as the file does.
-    let xml = m16ib_core::urdf_export::to_urdf_string(&Robot::m16ib(0.0))
+    let xml = m16ib_core::io::urdf_export::to_urdf_string(&Robot::m16ib(0.0))
         .replace("\"base_link\"", "\"pedestal\"")
         .replace("\"tool0\"", "\"flange\"")
         .replace("\"link_", "\"arm_")

@@ -1,7 +1,7 @@
 //! The PNG figures decoded back: they exist, are not blank, carry text, and
 //! put each curve where its values say (signs and the time axis).
 
-use m16ib_core::lift::{lift, LiftSpec};
+use m16ib_core::jobs::lift::{lift, LiftSpec};
 use m16ib_core::{Robot, Trajectory};
 use m16ib_viz::plots::{figures, write_plots, Figure, COLORS, HEIGHT, PLOT_AREA, WIDTH};
 
@@ -127,7 +127,7 @@ fn curves_sit_where_their_values_say() {
 fn write_plots_writes_every_figure_and_nothing_else() {
     let robot = Robot::m16ib(0.0);
     let spec = LiftSpec {
-        path: m16ib_core::path::LinePath { duration: 2.0, dt: 0.02, ..Default::default() },
+        path: m16ib_core::timing::path::LinePath { duration: 2.0, dt: 0.02, ..Default::default() },
         ..Default::default()
     };
     let traj = lift(&robot, &spec).unwrap();
