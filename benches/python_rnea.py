@@ -15,9 +15,9 @@ Measures (best of several repeats):
 """
 
 import argparse
-import sys
 import os
 import platform
+import sys
 import time
 import timeit
 

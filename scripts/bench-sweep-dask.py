@@ -14,9 +14,9 @@ import sys
 import time
 
 import numpy as np
+from dask.distributed import Client, LocalCluster
 
 import m16ib
-from dask.distributed import Client, LocalCluster
 
 # The figures are of the published wheel (`pip install ./crates/m16ib-py`, the `wheel`
 # profile), not of the test suite's quicker build that scripts/test-python.sh installs.
@@ -49,9 +49,9 @@ def main():
         with Client(cluster) as client:
             m16ib.distributed.sweep(client, mass=2, height=0.2, time=10)  # warm the workers
             for name, grid in GRIDS.items():
-                local2, ref = best(lambda: m16ib.sweep(**grid, jobs=2), args.repeat)
-                local1, _ = best(lambda: m16ib.sweep(**grid, jobs=1), args.repeat)
-                dask, got = best(lambda: m16ib.distributed.sweep(client, **grid), args.repeat)
+                local2, ref = best(lambda grid=grid: m16ib.sweep(**grid, jobs=2), args.repeat)
+                local1, _ = best(lambda grid=grid: m16ib.sweep(**grid, jobs=1), args.repeat)
+                dask, got = best(lambda grid=grid: m16ib.distributed.sweep(client, **grid), args.repeat)
                 for k in ref:
                     np.testing.assert_array_equal(ref[k], got[k])
                 n = len(ref["mass"])

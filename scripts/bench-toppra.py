@@ -26,8 +26,9 @@ for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
-import m16ib  # noqa: E402
 import test_retime as T  # noqa: E402
+
+import m16ib  # noqa: E402
 
 # The figures are of the published wheel (`pip install ./crates/m16ib-py`, the `wheel`
 # profile), not of the test suite's quicker build that scripts/test-python.sh installs.

@@ -43,7 +43,9 @@ def slug(heading):
     return text.replace(" ", "-")
 
 
-def anchors(path, cache={}):
+def anchors(path, cache=None):
+    if cache is None:
+        cache = {}
     if path not in cache:
         seen = {}
         found = set()

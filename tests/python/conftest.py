@@ -55,7 +55,7 @@ def releases_the_gil(make, n, attempts=3):
     pauses = []
     for _ in range(attempts):
         done = []
-        worker = threading.Thread(target=lambda: done.append(fn()))
+        worker = threading.Thread(target=lambda done=done: done.append(fn()))
         # The clock starts before start(): a worker that takes the GIL at once and
         # keeps it stalls this thread inside start() already.
         last, pause = time.perf_counter(), 0.0

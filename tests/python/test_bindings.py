@@ -308,9 +308,9 @@ def test_lift_equals_the_cli_lift_csv(traj, tmp_path):
 
 def test_write_trj_follows_the_report_format(traj, tmp_path):
     # enregistre_trj: '%10.0f ' points, '%10.5f \n' dT, then '%5.9f' × 7 per point.
-    expected = "%10.0f " % len(traj) + "%10.5f \n" % traj.dt
+    expected = f"{len(traj):10.0f} " + f"{traj.dt:10.5f} \n"
     for q in traj.q:
-        expected += " ".join("%5.9f" % x for x in [*q, 1.0]) + "\n"
+        expected += " ".join(f"{x:5.9f}" for x in [*q, 1.0]) + "\n"
     path = tmp_path / "lift.trj"
     traj.write_trj(str(path))
     assert path.read_bytes() == expected.encode()
@@ -343,7 +343,11 @@ def test_package_ships_type_stubs():
 def test_the_gil_check_catches_a_call_that_holds_it(rng):
     """The check itself can fail: list.sort runs in C without releasing the GIL."""
     with pytest.raises(AssertionError, match="paused"):
-        releases_the_gil(lambda n: (lambda values=rng.random(n).tolist(): sorted(values)), 250_000)
+        def make(n):
+            values = rng.random(n).tolist()
+            return lambda: sorted(values)
+
+        releases_the_gil(make, 250_000)
 
 
 def test_batch_rnea_releases_the_gil(robot, rng):

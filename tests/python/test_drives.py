@@ -5,7 +5,6 @@ model (Robot.with_armature) against M + diag(N²J_m), and Pinocchio's
 model.armature when the `pin` wheel is installed."""
 
 import json
-import pathlib
 
 import numpy as np
 import pytest

@@ -105,7 +105,7 @@ def test_the_cli_prints_the_same_solutions(robot):
     pose[:3, 3] = [1.2, 0.1, 0.9]
     sols = robot.ik_all(pose)
     assert len(rows) == len(sols) == 8
-    for line, sol in zip(rows, sols):
+    for line, sol in zip(rows, sols, strict=False):
         assert line[:16].strip() == sol.config
         assert np.abs(np.array([float(x) for x in line[16:].split()[:6]]) - sol.q).max() < 1e-6
 

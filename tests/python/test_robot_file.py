@@ -49,7 +49,7 @@ def test_fk_is_the_product_of_the_conventions_matrices(convention):
     rng = np.random.default_rng(4)
     for q in rng.uniform(-2, 2, (10, 6)):
         t = np.eye(4)
-        for (a, d, alpha), th in zip(ROWS, q):
+        for (a, d, alpha), th in zip(ROWS, q, strict=False):
             if convention == "standard":
                 t = t @ rz(th) @ tr(0, 0, d) @ tr(a, 0, 0) @ rx(alpha)
             else:

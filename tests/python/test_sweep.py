@@ -78,7 +78,7 @@ def test_bad_arguments_name_themselves():
 
 
 def test_to_pandas():
-    pd = pytest.importorskip("pandas", reason="pandas is not installed")
+    pytest.importorskip("pandas", reason="pandas is not installed")
     df = m16ib.sweep(mass=2, height=0.2, time="5,10").to_pandas()
     assert list(df["time"]) == [5.0, 10.0]
 

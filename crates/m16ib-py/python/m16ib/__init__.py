@@ -13,6 +13,8 @@ frame F7 in the base frame; Jacobian rows are ω then v.
 >>> sim = m16ib.simulate(traj)                   # PD loop + RK4; sim.err (251, 6) rad
 """
 
+from . import distributed
+from ._envelope import SweepResult, sweep, sweep_grid
 from ._m16ib import (
     BUILD_PROFILE,
     PARALLEL_THRESHOLD,
@@ -21,8 +23,8 @@ from ._m16ib import (
     Drives,
     Dynamics,
     IkError,
-    Payload,
     IkSolution,
+    Payload,
     Robot,
     Trajectory,
     __version__,
@@ -32,8 +34,6 @@ from ._m16ib import (
     retime,
     simulate,
 )
-from ._envelope import SweepResult, sweep, sweep_grid
-from . import distributed
 
 __all__ = [
     "BUILD_PROFILE",

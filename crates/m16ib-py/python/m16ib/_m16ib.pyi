@@ -6,22 +6,23 @@ bad shapes, NaN/inf values and non-numeric data raise ValueError naming the argu
 """
 
 import os
-from typing import List, Literal, Optional, Sequence, Tuple, Union
+from collections.abc import Sequence
+from typing import Literal, Union
 
 import numpy as np
 import numpy.typing as npt
 
 ArrayLike = npt.ArrayLike
 F64Array = npt.NDArray[np.float64]
-Task = Union[Literal["none", "along-tool-axis", "normal-to-tool-axis", "full"], Literal[0, 1, 2, 3]]
+Task = Literal["none", "along-tool-axis", "normal-to-tool-axis", "full"] | Literal[0, 1, 2, 3]
 Rates = Literal["exact", "finite-difference", "finite-difference-filtered"]
 SampleRates = Literal["central", "backward", "backward-filtered", "file"]
 PathLike = Union[str, "os.PathLike[str]"]
 
 __version__: str
-REPORT_Q0: Tuple[float, float, float, float, float, float]
+REPORT_Q0: tuple[float, float, float, float, float, float]
 """The Annex's IK start guess t0 (rad); it leads to the report's joint branch."""
-REPORT_ORIENTATION: Tuple[Tuple[float, float, float], Tuple[float, float, float], Tuple[float, float, float]]
+REPORT_ORIENTATION: tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
 """The report's constant orientation Q_f of F7 (eq. 1), rows."""
 PARALLEL_THRESHOLD: int
 """Batches of at least this many states are split across cores."""
@@ -66,7 +67,7 @@ class Robot:
     def from_dh(
         rows: ArrayLike,
         convention: str = "standard",
-        inertias: Sequence[Tuple[float, ArrayLike, ArrayLike]] | None = None,
+        inertias: Sequence[tuple[float, ArrayLike, ArrayLike]] | None = None,
         q_min: ArrayLike | None = None,
         q_max: ArrayLike | None = None,
         qd_max: ArrayLike | None = None,
@@ -78,7 +79,7 @@ class Robot:
     @staticmethod
     def from_file(path: str | os.PathLike[str], payload: float = 0.0, strict: bool = False) -> Robot:
         """A robot from a DH robot file (JSON), as `m16ib --robot FILE.json` reads it."""
-    def inertia_warnings(self) -> List[str]:
+    def inertia_warnings(self) -> list[str]:
         """Every body whose inertia no real body has: body, inequality, numbers."""
     @staticmethod
     def m16ib(
@@ -99,12 +100,12 @@ class Robot:
     @property
     def total_mass(self) -> float:
         """Robot plus payload (kg)."""
-    def with_payload(self, payload: Payload) -> "Robot":
+    def with_payload(self, payload: Payload) -> Robot:
         """The same robot carrying payload instead of its own."""
-    def with_armature(self, armature: ArrayLike) -> "Robot":
+    def with_armature(self, armature: ArrayLike) -> Robot:
         """The same robot with (6,) rotor inertias N²·J_m (kg·m²) on the joints, as Pinocchio's model.armature."""
     @property
-    def armature(self) -> List[float]:
+    def armature(self) -> list[float]:
         """(6,) rotor inertias N²·J_m (kg·m²) in the model; zeros unless set by with_armature."""
     @property
     def q_min(self) -> F64Array:
@@ -141,11 +142,11 @@ class Robot:
         orientation_tolerance: float = 1e-12,
     ) -> F64Array:
         """pose (4, 4), q0 (6,) rad -> (6,) rad. Raises IkError when the pose cannot be reached."""
-    def ik_all(self, pose: ArrayLike) -> List[IkSolution]:
+    def ik_all(self, pose: ArrayLike) -> list[IkSolution]:
         """pose (4, 4) -> every closed-form solution (up to 8). Raises IkError when out of reach."""
     def ik_nearest(self, pose: ArrayLike, q_ref: ArrayLike) -> IkSolution:
         """pose (4, 4), q_ref (6,) rad -> the solution inside the limits nearest to q_ref."""
-    def ik_all_batch(self, poses: ArrayLike) -> Tuple[F64Array, npt.NDArray[np.bool_]]:
+    def ik_all_batch(self, poses: ArrayLike) -> tuple[F64Array, npt.NDArray[np.bool_]]:
         """poses (N, 4, 4) -> q (N, 8, 6) rad (NaN for missing branches), valid (N, 8)."""
     def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> F64Array:
         """q, qd, qdd (6,) or (N, 6) in rad, rad/s, rad/s² -> τ (6,) or (N, 6) in N·m."""
@@ -171,7 +172,7 @@ class IkSolution:
     @property
     def within_limits(self) -> bool: ...
     @property
-    def singular(self) -> Optional[str]:
+    def singular(self) -> str | None:
         """"wrist", "shoulder", "elbow" or None."""
 
 class Dynamics:
@@ -202,7 +203,7 @@ class Dynamics:
     def sigma(self) -> F64Array:
         """Moment σ_i about O_i on member i from member i−1 (N·m), in F_i."""
 
-Limit6 = Union[ArrayLike, List[Optional[float]]]
+Limit6 = ArrayLike | list[float | None]
 
 class Drives:
     """Six drive trains, motor side, SI: gear_ratio N > 0, efficiency η in (0, 1], rotor_inertia_kgm2 J_m,
@@ -221,26 +222,26 @@ class Drives:
         max_speed_rpm: Limit6 | None = None,
     ) -> None: ...
     @staticmethod
-    def from_json(path: PathLike) -> "Drives":
+    def from_json(path: PathLike) -> Drives:
         """Reads a drives file (JSON). ValueError (FILE:LINE, key, joint) if malformed, OSError if unreadable."""
     @property
-    def gear_ratio(self) -> List[float]: ...
+    def gear_ratio(self) -> list[float]: ...
     @property
-    def efficiency(self) -> List[float]: ...
+    def efficiency(self) -> list[float]: ...
     @property
-    def rotor_inertia_kgm2(self) -> List[float]: ...
+    def rotor_inertia_kgm2(self) -> list[float]: ...
     @property
-    def viscous_nms_per_rad(self) -> List[float]: ...
+    def viscous_nms_per_rad(self) -> list[float]: ...
     @property
-    def coulomb_nm(self) -> List[float]: ...
+    def coulomb_nm(self) -> list[float]: ...
     @property
-    def rated_torque_nm(self) -> List[Optional[float]]: ...
+    def rated_torque_nm(self) -> list[float | None]: ...
     @property
-    def peak_torque_nm(self) -> List[Optional[float]]: ...
+    def peak_torque_nm(self) -> list[float | None]: ...
     @property
-    def max_speed_rpm(self) -> List[Optional[float]]: ...
+    def max_speed_rpm(self) -> list[float | None]: ...
     @property
-    def armature(self) -> List[float]:
+    def armature(self) -> list[float]:
         """N²·J_m (kg·m²) per joint: Pinocchio's model.armature."""
 
 class Trajectory:
@@ -260,7 +261,7 @@ class Trajectory:
     ) -> None:
         """q, qd, qdd, tau (N, 6) in rad, rad/s, rad/s², N·m at t_k = k·dt (s); robot default Robot.m16ib(2.0)."""
     @property
-    def robot(self) -> Optional[Robot]:
+    def robot(self) -> Robot | None:
         """The model (None when read from a .trj file)."""
     @property
     def dt(self) -> float:
@@ -275,28 +276,28 @@ class Trajectory:
     def q(self) -> F64Array:
         """(N, 6) joint angles (rad)."""
     @property
-    def qd(self) -> Optional[F64Array]:
+    def qd(self) -> F64Array | None:
         """(N, 6) joint rates (rad/s)."""
     @property
-    def qdd(self) -> Optional[F64Array]:
+    def qdd(self) -> F64Array | None:
         """(N, 6) joint accelerations (rad/s²)."""
     @property
-    def tau(self) -> Optional[F64Array]:
+    def tau(self) -> F64Array | None:
         """(N, 6) motor torques (N·m)."""
     @property
-    def ik_iterations(self) -> Optional[npt.NDArray[np.uint64]]:
+    def ik_iterations(self) -> npt.NDArray[np.uint64] | None:
         """(N,) IK iterations per sample."""
     @property
-    def err(self) -> Optional[F64Array]:
+    def err(self) -> F64Array | None:
         """(N, 6) tracking error q_ref − q (rad) of a simulation; None otherwise."""
     @property
-    def tau_motor(self) -> Optional[F64Array]:
+    def tau_motor(self) -> F64Array | None:
         """(N, 6) motor torques τ_m (N·m, motor side) with drives; None otherwise."""
     @property
-    def speed_motor(self) -> Optional[F64Array]:
+    def speed_motor(self) -> F64Array | None:
         """(N, 6) motor speeds ω_m = N·q̇ (rad/s) with drives; None otherwise."""
     @property
-    def drives(self) -> Optional[Drives]:
+    def drives(self) -> Drives | None:
         """The drives of tau_motor and speed_motor, or None."""
     def __len__(self) -> int: ...
     def to_trj_string(self) -> str:
@@ -309,7 +310,7 @@ class Trajectory:
         """Writes lift.csv atomically (the CLI's bytes). Raises OSError; ValueError without rates."""
     def write_mcap(self, path: PathLike) -> None:
         """Writes the Foxglove MCAP log atomically (the CLI's bytes). Raises OSError; ValueError without rates."""
-    def write_plots(self, dir: PathLike) -> List[str]:
+    def write_plots(self, dir: PathLike) -> list[str]:
         """Writes the report's figures as PNG files into dir; returns their paths."""
     def summary(self, dwell: float = 0.0) -> str:
         """Per-joint peak torque, speed against its limit, and range margin; with drives the motor sizing
@@ -378,12 +379,12 @@ def retime(
     under the speed, acceleration and torque limits (limits: a dict of the limits file's keys or a path) and the
     motors' speed and peak torque; sampled uniformly at dt (default traj.dt) or less. ValueError names what fails."""
 
-Spec = Union[str, float, Sequence[float], F64Array]
+Spec = str | float | Sequence[float] | F64Array
 
 def sweep(
     mass: Spec,
     height: Spec,
-    time: Union[Spec, Literal["min"]],
+    time: Spec | Literal["min"],
     *,
     dt: float | None = None,
     start: ArrayLike | None = None,
@@ -396,12 +397,12 @@ def sweep(
     limits: dict | PathLike | None = None,
     dwell: float = 0.0,
     jobs: int | None = None,
-    rows: Tuple[int, int] | None = None,
+    rows: tuple[int, int] | None = None,
     **options: float | int | Task,
 ) -> dict:
     """`lift` at every point of mass × height × time (time fastest), as `m16ib sweep`, with the GIL released:
     a dict of the CSV's columns (float arrays, `feasible` bool, `binding` and `reason` lists of str). The
     package's `m16ib.sweep` returns them as a `SweepResult` of numpy arrays."""
 
-def sweep_grid(mass: Spec, height: Spec, time: Union[Spec, Literal["min"]]) -> Tuple[F64Array, F64Array, Union[F64Array, str]]:
+def sweep_grid(mass: Spec, height: Spec, time: Spec | Literal["min"]) -> tuple[F64Array, F64Array, F64Array | str]:
     """The grid's axes as `sweep` reads them (`time` the string "min" for the shortest duration)."""

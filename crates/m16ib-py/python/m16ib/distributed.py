@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 
 from . import _m16ib
-from ._envelope import SweepResult, sweep as _local_sweep, sweep_grid
+from ._envelope import SweepResult, sweep_grid
+from ._envelope import sweep as _local_sweep
 
 
 def _opened(options: dict) -> dict:
@@ -72,7 +73,7 @@ def sweep(client: Any, mass, height, time, chunks: int | None = None, **lift_opt
     t_arg = t if isinstance(t, str) else list(t)
     futures = [
         client.submit(_chunk, list(m), list(h), t_arg, a, b, options, pure=False)
-        for a, b in zip(bounds[:-1], bounds[1:])
+        for a, b in zip(bounds[:-1], bounds[1:], strict=False)
         if b > a
     ]
     parts = client.gather(futures)
