@@ -161,6 +161,7 @@ fn the_model_depends_only_on_the_layers_beneath_it() {
         "model::inertia",
         "model::opw",
         "model::spatial",
+        "model::structure",
     ]
     .into();
     for (m, bottom) in [

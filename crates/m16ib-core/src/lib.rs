@@ -41,6 +41,7 @@
 //! | [`model`] | [`inertia`](model::inertia) | `Inertial`, `Payload`, the parallel-axis shift, lumping bodies, the physical-consistency check |
 //! |  | [`dh`](model::dh) | the DH transform T_i = Rz(θ_i)·Tz(b_i)·Tx(a_i)·Rx(α_i) of one member |
 //! |  | [`chain`](model::chain) | the chain F_{i+1} = F_i·Rz(θ_i)·M_i: DH rows or general placements (`Kinematics`) |
+//! |  | `structure` | the placements' rotations (`Twist`) and one code per body: which constants are structurally zero (crate-private) |
 //! |  | `spatial` | the 6-D spatial algebra of the fast recursions (crate-private) |
 //! |  | `bodies` | the bodies as the fast recursions use them, built once per robot (crate-private) |
 //! |  | [`opw`](model::opw) | the closed-form IK's geometry (axes, wrist centre), derived from the chain |

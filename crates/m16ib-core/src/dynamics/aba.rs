@@ -39,7 +39,7 @@
 //! products); I^A_i is formed on the way in, as I_i plus what body i+1
 //! passes on, and the z components of c_i, which vanish, are not multiplied.
 //! The passes are unrolled over the six transforms, each built once per
-//! call; for the built-in M-16iB's structure ([`ABA_STRUCTURE`]: twists
+//! call; for the built-in M-16iB's structure ([`TRANSFORMS`]: twists
 //! 0, ±90° as signed permutations, the zeros of r) they are compiled for it
 //! (`spatial::XformK`), and I^a_i's row and column S_i, which vanish
 //! (I^a_i S_i = U_i − U_i D_i⁻¹ D_i = 0 when a_i = 0), are neither formed nor turned.
@@ -52,9 +52,10 @@ use nalgebra::{Vector3, Vector6};
 
 use crate::math::consts::NJ;
 use crate::math::trig;
-use crate::model::presets::m16ib::ABA_STRUCTURE;
+use crate::model::presets::m16ib::TRANSFORMS;
 use crate::model::robot::Robot;
-use crate::model::spatial::{pack_xcodes, Articulated, Chain, Rigid, Sv, XCode, Xform, XformK};
+use crate::model::spatial::{Articulated, Chain, Rigid, Sv, Xform, XformK};
+use crate::model::structure::{pack, Code};
 
 /// θ̈ (rad/s²) for the motor torques τ (N·m) at θ, θ̇: the inverse of [`Robot::rnea`].
 ///
@@ -135,7 +136,7 @@ impl Up for Xform {
     }
 }
 
-impl<const K: XCode> Up for XformK<K> {
+impl<const K: Code> Up for XformK<K> {
     const NULL_Z: bool = true;
     #[inline(always)]
     fn motion(&self, m: &Sv) -> Sv {
@@ -152,15 +153,15 @@ impl<const K: XCode> Up for XformK<K> {
 }
 
 /// The three passes of Table 7.1, with the transforms compiled for the
-/// built-in M-16iB's structure ([`ABA_STRUCTURE`]) when the chain has it.
+/// built-in M-16iB's structure ([`TRANSFORMS`]) when the chain has it.
 #[inline(always)]
 fn aba(chain: &Chain, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Vector6<f64> {
-    const S: [XCode; NJ] = ABA_STRUCTURE;
+    const S: [Code; NJ] = TRANSFORMS;
     let (sin, cos) = trig::sin_cos6(&(*q).into());
     let sc = |i: usize| (sin[i], cos[i]);
     // Rotor inertias (armature) make D_i larger than S_iᵀ I^A_i S_i, so that I^a_i S_i ≠ 0:
     // the specialised passes, which take it as zero, serve only chains without them.
-    if chain.xcodes == const { pack_xcodes(ABA_STRUCTURE) } && chain.armature == [0.0; NJ] {
+    if chain.structure == const { pack(TRANSFORMS, 5) } && chain.armature == [0.0; NJ] {
         let x = (
             chain.xup_k::<{ S[0] }>(0, sc(0)),
             chain.xup_k::<{ S[1] }>(1, sc(1)),
@@ -370,7 +371,7 @@ mod tests {
     #[test]
     fn the_m16ib_runs_the_specialised_passes() {
         for kg in [0.0, 2.0, 20.0] {
-            assert_eq!(Robot::m16ib(kg).bodies().spatial.xcodes, pack_xcodes(ABA_STRUCTURE));
+            assert_eq!(Robot::m16ib(kg).bodies().spatial.structure, pack(TRANSFORMS, 5));
         }
     }
 

@@ -29,7 +29,7 @@
 //! mirror, so M equals Mᵀ bit for bit.
 //!
 //! For the structure of the built-in M-16iB (the twists and the zeros of
-//! p = (a, 0, b) of its placements M_1 … M_5, [`CRBA_STRUCTURE`]) the
+//! p = (a, 0, b) of its placements M_1 … M_5, [`TRANSFORMS`]) the
 //! recursion is unrolled and compiled for it: each ^jX*_{j+1} is a planar
 //! rotation, a signed permutation and a cross product with the non-zero
 //! components of p only; each composite inertia is its 10 numbers (m, h,
@@ -43,9 +43,10 @@ use nalgebra::{Matrix6, Vector6};
 
 use crate::math::consts::NJ;
 use crate::math::trig;
-use crate::model::presets::m16ib::CRBA_STRUCTURE;
+use crate::model::presets::m16ib::TRANSFORMS;
 use crate::model::robot::Robot;
-use crate::model::spatial::{pack, Chain, Rigid};
+use crate::model::spatial::{Chain, Rigid};
+use crate::model::structure::{pack, Code};
 
 /// M(θ): the joint-space inertia matrix (kg·m²), payload included, exactly symmetric.
 pub fn mass_matrix(robot: &Robot, q: &Vector6<f64>) -> Matrix6<f64> {
@@ -62,8 +63,9 @@ pub fn mass_matrix(robot: &Robot, q: &Vector6<f64>) -> Matrix6<f64> {
 /// The code compiled for the M-16iB's structure when the chain has it, else the general code.
 #[inline(always)]
 fn dispatch(chain: &Chain, q: &Vector6<f64>) -> Matrix6<f64> {
-    const S: [u32; 5] = CRBA_STRUCTURE;
-    let mut m = if chain.structure == const { pack(CRBA_STRUCTURE) } {
+    // M_1 … M_5 (the base's placement does not enter M).
+    const S: [Code; 5] = [TRANSFORMS[1], TRANSFORMS[2], TRANSFORMS[3], TRANSFORMS[4], TRANSFORMS[5]];
+    let mut m = if chain.structure >> 5 == const { pack(S, 5) } {
         unrolled::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }>(chain, q)
     } else {
         crba(chain, q)
@@ -326,7 +328,7 @@ mod tests {
         for payload in [0.0, 2.0, 20.0] {
             let robot = Robot::m16ib(payload);
             let chain = &robot.bodies().spatial;
-            assert_eq!(chain.structure, pack(CRBA_STRUCTURE), "the M-16iB runs the unrolled code");
+            assert_eq!(chain.structure, pack(TRANSFORMS, 5), "the M-16iB runs the unrolled code");
             for _ in 0..2000 {
                 let q = Vector6::from_fn(|_, _| 4.0 * next());
                 let fast = dispatch(chain, &q);

@@ -30,8 +30,9 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
 use crate::math::consts::NJ;
 use crate::math::trig;
-use crate::model::bodies::{i_mask, m_rho_mask, pack, r_mask, twist_of, Body, ChainBodies, Code, Twist, ANY};
-use crate::model::presets::m16ib::{RNEA_BODY6, RNEA_STRUCTURE};
+use crate::model::bodies::{Body, ChainBodies};
+use crate::model::presets::m16ib::{BODY6, STRUCTURE};
+use crate::model::structure::{i_mask, m_rho_mask, pack, permute, r_mask, twist_of, Code, Twist, ANY};
 
 /// The scalar arithmetic of the recursion.
 pub trait Real:
@@ -246,20 +247,27 @@ impl<T: Real> SubAssign for V3<T> {
 #[inline(always)]
 fn twist_mul<T: Real>(tw: Twist, v: V3<T>, transpose: bool) -> V3<T> {
     match tw {
-        Twist::Zero => v,
-        Twist::PlusHalfPi if transpose => V3::new(v.x, v.z, -v.y),
-        Twist::PlusHalfPi => V3::new(v.x, -v.z, v.y),
-        Twist::MinusHalfPi if transpose => V3::new(v.x, -v.z, v.y),
-        Twist::MinusHalfPi => V3::new(v.x, v.z, -v.y),
+        Twist::X((s, c)) => {
+            let (s, c) = (T::splat(if transpose { -s } else { s }), T::splat(c));
+            V3::new(v.x, T::mul_sub(c, v.y, s * v.z), T::mul_add(s, v.y, c * v.z))
+        }
         Twist::Matrix(m) => {
-            let e = |i: usize, j: usize| T::splat(if transpose { m[j][i] } else { m[i][j] });
+            let e = |i: usize, j: usize| T::splat(if transpose { m[(j, i)] } else { m[(i, j)] });
             V3::new(
                 e(0, 0) * v.x + e(0, 1) * v.y + e(0, 2) * v.z,
                 e(1, 0) * v.x + e(1, 1) * v.y + e(1, 2) * v.z,
                 e(2, 0) * v.x + e(2, 1) * v.y + e(2, 2) * v.z,
             )
         }
+        t => permuted(t.bits(), transpose, v),
     }
+}
+
+/// [`permute`] on a [`V3`].
+#[inline(always)]
+fn permuted<T: Real>(bits: u32, transpose: bool, v: V3<T>) -> V3<T> {
+    let [x, y, z] = permute(bits, transpose, [v.x, v.y, v.z]);
+    V3::new(x, y, z)
 }
 
 /// The running sum `acc` with the term (on, x, y): x·y added by
@@ -310,10 +318,8 @@ fn cross_m<T: Real>(m: u32, a: V3<T>, b: V3<T>) -> V3<T> {
 #[inline(always)]
 fn rx_t<const C: Code, T: Real>(tw: Twist, v: V3<T>) -> V3<T> {
     match twist_of(C) {
-        0 => v,
-        1 => V3::new(v.x, v.z, -v.y),
-        2 => V3::new(v.x, -v.z, v.y),
-        _ => twist_mul(tw, v, true),
+        3 => twist_mul(tw, v, true),
+        bits => permuted(bits, true, v),
     }
 }
 
@@ -321,10 +327,8 @@ fn rx_t<const C: Code, T: Real>(tw: Twist, v: V3<T>) -> V3<T> {
 #[inline(always)]
 fn rx<const C: Code, T: Real>(tw: Twist, v: V3<T>) -> V3<T> {
     match twist_of(C) {
-        0 => v,
-        1 => V3::new(v.x, -v.z, v.y),
-        2 => V3::new(v.x, v.z, -v.y),
-        _ => twist_mul(tw, v, false),
+        3 => twist_mul(tw, v, false),
+        bits => permuted(bits, false, v),
     }
 }
 
@@ -355,15 +359,13 @@ fn i_o_mul<const C: Code, T: Real>(b: &Body, v: V3<T>) -> V3<T> {
 }
 
 /// True when the recursion runs the code compiled for the structure of the
-/// built-in M-16iB: bodies 1–5 exactly ([`RNEA_STRUCTURE`]), body 6 within
-/// [`RNEA_BODY6`] (its twist, and r's zeros; any payload); any other chain
+/// built-in M-16iB: bodies 1–5 exactly ([`STRUCTURE`]), body 6 within
+/// [`BODY6`] (its twist, and the zeros of p; any payload); any other chain
 /// runs the general code.
 #[inline(always)]
 pub fn is_specialised(c: &ChainBodies) -> bool {
     let six = c.bodies[5].code;
-    c.structure == const { pack(RNEA_STRUCTURE) }
-        && twist_of(six) == twist_of(RNEA_BODY6)
-        && six & !RNEA_BODY6 & !3 == 0
+    c.structure == const { pack(STRUCTURE, 11) } && twist_of(six) == twist_of(BODY6) && six & !BODY6 & !3 == 0
 }
 
 /// Motor torques τ (N·m), the rotor inertias' share N²·J_m·θ̈ included
@@ -449,10 +451,10 @@ pub fn rnea_coefficients_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], d1: &[T;
 /// out, which then vanish (the same values, up to the sign of a zero).
 #[inline(always)]
 fn rnea_sc<const AT_REST: bool, T: Real>(c: &ChainBodies, sc: &[(T, T); NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
-    const S: [Code; 5] = RNEA_STRUCTURE;
+    const S: [Code; 5] = STRUCTURE;
     if is_specialised(c) {
         // The M-16iB's links 1–5, link 6 with any payload.
-        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, RNEA_BODY6, AT_REST, T>(c, sc, qd, qdd)
+        rnea_with::<{ S[0] }, { S[1] }, { S[2] }, { S[3] }, { S[4] }, BODY6, AT_REST, T>(c, sc, qd, qdd)
     } else {
         rnea_with::<ANY, ANY, ANY, ANY, ANY, ANY, AT_REST, T>(c, sc, qd, qdd)
     }

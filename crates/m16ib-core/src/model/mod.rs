@@ -13,3 +13,4 @@ pub mod opw;
 pub mod presets;
 pub mod robot;
 pub(crate) mod spatial;
+pub(crate) mod structure;

@@ -23,7 +23,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::math::consts::NJ;
-use crate::model::chain::Kinematics;
+use crate::model::structure::{self, permute, Code, Twist};
 
 /// A spatial motion or force vector: angular part, then linear part.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -176,66 +176,25 @@ fn swap_yz<const PLUS: bool>(b: &Matrix3<f64>) -> Matrix3<f64> {
     )
 }
 
-/// Rx(α), the rotation of a DH row, with α = 0 and ±90° as the permutations they are.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Twist {
-    Zero,
-    PlusHalfPi,
-    MinusHalfPi,
-    /// Any other α, as (sin α, cos α).
-    Any((f64, f64)),
+/// R A Rᵀ for the rotation R of a placement and a symmetric A (exactly symmetric).
+#[inline(always)]
+fn twist_symmetric(t: &Twist, a: &Matrix3<f64>) -> Matrix3<f64> {
+    match *t {
+        Twist::X(sc) => turn_symmetric::<1, 2>(sc, a),
+        Twist::Matrix(r) => congruence(&r, a),
+        _ => twist_general(t, a),
+    }
 }
 
-impl Twist {
-    fn new((s, c): (f64, f64)) -> Twist {
-        match (s, c) {
-            (0.0, 1.0) => Twist::Zero,
-            (1.0, 0.0) => Twist::PlusHalfPi,
-            (-1.0, 0.0) => Twist::MinusHalfPi,
-            _ => Twist::Any((s, c)),
-        }
-    }
-
-    /// Rx(α) v.
-    #[inline(always)]
-    fn mul(&self, v: &Vector3<f64>) -> Vector3<f64> {
-        match *self {
-            Twist::Zero => *v,
-            Twist::PlusHalfPi => Vector3::new(v.x, -v.z, v.y),
-            Twist::MinusHalfPi => Vector3::new(v.x, v.z, -v.y),
-            Twist::Any(sc) => turn::<1, 2>(sc, v),
-        }
-    }
-
-    /// Rx(α)ᵀ v.
-    #[inline(always)]
-    fn tr_mul(&self, v: &Vector3<f64>) -> Vector3<f64> {
-        match *self {
-            Twist::Zero => *v,
-            Twist::PlusHalfPi => Vector3::new(v.x, v.z, -v.y),
-            Twist::MinusHalfPi => Vector3::new(v.x, -v.z, v.y),
-            Twist::Any(sc) => turn::<1, 2>(back(sc), v),
-        }
-    }
-
-    /// Rx(α) A Rx(α)ᵀ for a symmetric A (exactly symmetric).
-    #[inline(always)]
-    fn symmetric(&self, a: &Matrix3<f64>) -> Matrix3<f64> {
-        match *self {
-            Twist::Any(sc) => turn_symmetric::<1, 2>(sc, a),
-            _ => self.general(a),
-        }
-    }
-
-    /// Rx(α) B Rx(α)ᵀ.
-    #[inline(always)]
-    fn general(&self, b: &Matrix3<f64>) -> Matrix3<f64> {
-        match *self {
-            Twist::Zero => *b,
-            Twist::PlusHalfPi => swap_yz::<true>(b),
-            Twist::MinusHalfPi => swap_yz::<false>(b),
-            Twist::Any(sc) => turn_general::<1, 2>(sc, b),
-        }
+/// R B Rᵀ for the rotation R of a placement.
+#[inline(always)]
+fn twist_general(t: &Twist, b: &Matrix3<f64>) -> Matrix3<f64> {
+    match *t {
+        Twist::Zero => *b,
+        Twist::PlusHalfPi => swap_yz::<true>(b),
+        Twist::MinusHalfPi => swap_yz::<false>(b),
+        Twist::X(sc) => turn_general::<1, 2>(sc, b),
+        Twist::Matrix(r) => r * b * r.transpose(),
     }
 }
 
@@ -272,7 +231,7 @@ impl Rot {
     #[inline(always)]
     fn symmetric(&self, a: &Matrix3<f64>) -> Matrix3<f64> {
         match self {
-            Rot::Dh { theta, twist } => twist.symmetric(&turn_symmetric::<0, 1>(*theta, a)),
+            Rot::Dh { theta, twist } => twist_symmetric(twist, &turn_symmetric::<0, 1>(*theta, a)),
             Rot::Matrix(q) => congruence(q, a),
         }
     }
@@ -281,7 +240,7 @@ impl Rot {
     #[inline(always)]
     fn general(&self, b: &Matrix3<f64>) -> Matrix3<f64> {
         match self {
-            Rot::Dh { theta, twist } => twist.general(&turn_general::<0, 1>(*theta, b)),
+            Rot::Dh { theta, twist } => twist_general(twist, &turn_general::<0, 1>(*theta, b)),
             Rot::Matrix(q) => q * b * q.transpose(),
         }
     }
@@ -502,126 +461,52 @@ impl Articulated {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Chain {
     /// R_i of M_i (F_{i+1} in G_i), i = 0…6 (M_0 = B).
-    turn: [Turn; NJ + 1],
+    turn: [Twist; NJ + 1],
     /// p_i of M_i: from O_i to O_{i+1} in G_i (for i = 0, from the base origin to O_1).
     pub pos: [Vector3<f64>; NJ + 1],
     /// I_i: body i's rigid-body inertia about O_i in G_i.
     pub inertia: [Rigid; NJ],
     /// a_0 = (0, −g): gravity as a fictitious acceleration of the base, in the base frame.
     pub a_base: Sv,
-    /// The structure of placements M_1 … M_5 ([`placement_code`], [`pack`]), or
-    /// `u64::MAX` for a chain that is no DH chain: what a recursion compiled
-    /// for a known structure ([`crate::dynamics::crba`]) checks.
+    /// The placement codes of M_0 … M_5 ([`structure::placement`]), [`structure::pack`]ed
+    /// 5 bits each: the structure of the transforms ^iX_λ(i), i = 1…6, that the
+    /// recursions compiled for a known structure ([`crate::dynamics::crba`],
+    /// [`crate::dynamics::aba`]) check.
     pub structure: u64,
-    /// The structure of the transforms ^iX_λ(i) ([`Chain::structure`]), for [`crate::dynamics::aba`].
-    pub xcodes: u32,
     /// Each joint's rotor inertia as the joint sees it, N²·J_m (kg·m²; Pinocchio's
     /// `armature`): added to M_ii and to D_i ([`crate::Robot::with_armature`]).
     pub armature: [f64; NJ],
 }
 
-/// The structure of a DH placement M_i, p_i = (a, 0, b): the twist in bits 0–1
-/// (0: 0, 1: +90°, 2: −90°, 3: any), the non-zero components of p_i in bits
-/// 2–4 (x: 1, y: 2, z: 4).
-pub(crate) const fn placement_code(twist: u32, p_mask: u32) -> u32 {
-    twist | p_mask << 2
-}
-
-/// The codes of placements M_1 … M_5 packed into one number (5 bits each).
-pub(crate) const fn pack(codes: [u32; 5]) -> u64 {
-    let mut p = 0u64;
-    let mut i = 0;
-    while i < 5 {
-        p |= (codes[i] as u64) << (5 * i);
-        i += 1;
-    }
-    p
-}
-
-/// The rotation R of a placement M.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Turn {
-    /// Rx(α) of a DH row (the base of a DH chain: α = 0).
-    X(Twist),
-    /// Any rotation.
-    Matrix(Matrix3<f64>),
-}
-
-impl Turn {
-    /// R v.
-    #[inline(always)]
-    fn mul(&self, v: &Vector3<f64>) -> Vector3<f64> {
-        match self {
-            Turn::X(twist) => twist.mul(v),
-            Turn::Matrix(r) => r * v,
-        }
-    }
-
-    /// R A Rᵀ for a symmetric A.
-    #[inline(always)]
-    fn symmetric(&self, a: &Matrix3<f64>) -> Matrix3<f64> {
-        match self {
-            Turn::X(twist) => twist.symmetric(a),
-            Turn::Matrix(r) => congruence(r, a),
-        }
-    }
-}
-
 impl Chain {
-    /// The constants of a chain whose body i + 1 has mass `mass[i]`, first
-    /// moment `m_rho[i]` and inertia `i_o[i]` about its joint origin O_{i+1},
-    /// in the frame F_{i+2} it carries (the payload folded into body 6), under
-    /// `gravity` (base frame); built once with the robot ([`crate::model::bodies::ChainBodies`]).
+    /// The constants of a chain with placements M_0 … M_6 ([`structure::placements_of`])
+    /// whose codes are `codes` (M_0's, then bodies 1–5's), body i + 1 of mass
+    /// `mass[i]`, first moment `m_rho[i]` and inertia `i_o[i]` about its joint
+    /// origin O_{i+1}, in the frame F_{i+2} it carries (the payload folded into
+    /// body 6), under `gravity` (base frame); built once with the robot
+    /// ([`crate::model::bodies::ChainBodies`]).
     pub fn new(
-        kin: &Kinematics,
+        placements: &[(Twist, Vector3<f64>); NJ + 1],
+        codes: [Code; NJ],
         mass: &[f64; NJ],
         m_rho: &[Vector3<f64>; NJ],
         i_o: &[Matrix3<f64>; NJ],
         gravity: &Vector3<f64>,
     ) -> Chain {
-        let mut chain = Chain {
-            turn: [Turn::X(Twist::Zero); NJ + 1],
-            pos: [Vector3::zeros(); NJ + 1],
-            inertia: [Rigid::default(); NJ],
-            a_base: Sv::new(Vector3::zeros(), -gravity),
-            structure: u64::MAX,
-            xcodes: 0,
-            armature: [0.0; NJ],
-        };
-        let (turn, pos) = (&mut chain.turn, &mut chain.pos);
-        match kin {
-            Kinematics::Dh(dh) => {
-                let mut codes = [0; 5];
-                for (i, row) in dh.iter().enumerate() {
-                    let twist = Twist::new(row.twist_sin_cos());
-                    turn[i + 1] = Turn::X(twist);
-                    pos[i + 1] = Vector3::new(row.a, 0.0, row.b);
-                    if i < 5 {
-                        let t = match twist {
-                            Twist::Zero => 0,
-                            Twist::PlusHalfPi => 1,
-                            Twist::MinusHalfPi => 2,
-                            Twist::Any(_) => 3,
-                        };
-                        let m = (row.a != 0.0) as u32 | ((row.b != 0.0) as u32) << 2;
-                        codes[i] = placement_code(t, m);
-                    }
-                }
-                chain.structure = pack(codes);
-            }
-            Kinematics::Chain { base, placements } => {
-                for (i, m) in std::iter::once(base).chain(placements).enumerate() {
-                    (turn[i], pos[i]) = (Turn::Matrix(*m.rotation.matrix()), m.translation.vector);
-                }
-            }
-        }
-        for i in 0..NJ {
-            // Body i + 1 is given about O_{i+1} in F_{i+2} = G_{i+1}·M_{i+1}: it turns into G_{i+1} by R_{i+1}.
+        let turn = placements.map(|(t, _)| t);
+        // Body i + 1 is given about O_{i+1} in F_{i+2} = G_{i+1}·M_{i+1}: it turns into G_{i+1} by R_{i+1}.
+        let inertia = std::array::from_fn(|i| {
             let r = &turn[i + 1];
-            chain.inertia[i] = Rigid { m: mass[i], h: r.mul(&m_rho[i]), i_o: r.symmetric(&i_o[i]) };
+            Rigid { m: mass[i], h: r.mul(&m_rho[i]), i_o: twist_symmetric(r, &i_o[i]) }
+        });
+        Chain {
+            turn,
+            pos: placements.map(|(_, p)| p),
+            inertia,
+            a_base: Sv::new(Vector3::zeros(), -gravity),
+            structure: structure::pack(structure::placements(codes), 5),
+            armature: [0.0; NJ],
         }
-        chain.xcodes = chain.structure();
-        chain
     }
 
     /// ^iX_λ(i) for the 0-based joint index `i` at (sin θ_i, cos θ_i):
@@ -629,86 +514,33 @@ impl Chain {
     #[inline(always)]
     pub fn xup(&self, i: usize, (s, c): (f64, f64)) -> Xform {
         let q = match self.turn[i] {
-            Turn::X(twist) => Rot::Dh { theta: (s, c), twist },
-            Turn::Matrix(r) => {
+            Twist::Matrix(r) => {
                 // The columns of R Rz(θ): c R₀ + s R₁, −s R₀ + c R₁, R₂.
                 let (r0, r1) = (r.column(0), r.column(1));
                 Rot::Matrix(Matrix3::from_columns(&[r0 * c + r1 * s, r1 * c - r0 * s, r.column(2).into_owned()]))
             }
+            twist => Rot::Dh { theta: (s, c), twist },
         };
         Xform { q, r: self.pos[i] }
     }
-}
 
-/// A transform's structure as a compile-time constant of [`XformK`]: bits
-/// 0–1 the twist R_{i−1} (0: Rx(0), 1: Rx(+90°), 2: Rx(−90°); 3: anything
-/// else, which [`XformK`] does not serve), bits 2–4 the non-zero components
-/// of r (x: 1, y: 2, z: 4).
-pub(crate) type XCode = u32;
-
-/// The [`XCode`]s of transforms 1…6 packed into one number (5 bits each).
-pub(crate) const fn pack_xcodes(codes: [XCode; NJ]) -> u32 {
-    let mut p = 0;
-    let mut i = 0;
-    while i < NJ {
-        p |= codes[i] << (5 * i);
-        i += 1;
-    }
-    p
-}
-
-impl Chain {
-    /// The [`XCode`]s of ^iX_λ(i), i = 1…6, [`pack_xcodes`]ed (the twist bits 3
-    /// for any rotation that is not a DH permutation).
-    pub fn structure(&self) -> u32 {
-        pack_xcodes(std::array::from_fn(|i| {
-            let twist = match self.turn[i] {
-                Turn::X(Twist::Zero) => 0,
-                Turn::X(Twist::PlusHalfPi) => 1,
-                Turn::X(Twist::MinusHalfPi) => 2,
-                _ => 3,
-            };
-            let r = &self.pos[i];
-            twist | ((r.x != 0.0) as u32 | ((r.y != 0.0) as u32) << 1 | ((r.z != 0.0) as u32) << 2) << 2
-        }))
-    }
-
-    /// ^iX_λ(i) as an [`XformK`] of the structure `K`, which must be that of
-    /// transform `i` ([`Chain::structure`]).
+    /// ^iX_λ(i) as an [`XformK`] of the placement code `K`, which must be that of
+    /// M_{i−1} ([`Chain::structure`]).
     #[inline(always)]
-    pub fn xup_k<const K: XCode>(&self, i: usize, (s, c): (f64, f64)) -> XformK<K> {
+    pub fn xup_k<const K: Code>(&self, i: usize, (s, c): (f64, f64)) -> XformK<K> {
         XformK { s, c, r: self.pos[i] }
     }
 }
 
 /// ^iX_λ(i) = rot(E) xlt(r) with E = Qᵀ, Q = R Rz(θ), for a twist R and the
-/// zeros of r known at compile time ([`XCode`] `K`): the same arithmetic as
+/// zeros of r known at compile time (the placement code `K` of M_{i−1}, twist
+/// bits 0–2: [`crate::model::structure`]): the same arithmetic as
 /// [`Xform`], less the products with the structural zeros.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct XformK<const K: XCode> {
+pub(crate) struct XformK<const K: Code> {
     s: f64,
     c: f64,
     r: Vector3<f64>,
-}
-
-/// R v for the twist bits `t` of an [`XCode`].
-#[inline(always)]
-fn tw_mul(t: u32, v: &Vector3<f64>) -> Vector3<f64> {
-    match t {
-        0 => *v,
-        1 => Vector3::new(v.x, -v.z, v.y),
-        _ => Vector3::new(v.x, v.z, -v.y),
-    }
-}
-
-/// Rᵀ v for the twist bits `t`.
-#[inline(always)]
-fn tw_tr_mul(t: u32, v: &Vector3<f64>) -> Vector3<f64> {
-    match t {
-        0 => *v,
-        1 => Vector3::new(v.x, v.z, -v.y),
-        _ => Vector3::new(v.x, -v.z, v.y),
-    }
 }
 
 /// R B Rᵀ for the twist bits `t`.
@@ -748,20 +580,20 @@ fn shift_k(m: u32, r: &Vector3<f64>, i: &Articulated) -> Articulated {
     Articulated { a: Matrix3::new(e(0, 0), xy, xz, xy, e(1, 1), yz, xz, yz, e(2, 2)), b: b2, c: *c }
 }
 
-impl<const K: XCode> XformK<K> {
-    const TW: u32 = K & 3;
-    const R: u32 = (K >> 2) & 7;
+impl<const K: Code> XformK<K> {
+    const TW: u32 = structure::twist_of(K);
+    const R: u32 = structure::p_mask(K);
 
     /// Qᵀ v = Rz(−θ) Rᵀ v.
     #[inline(always)]
     fn q_tr(&self, v: &Vector3<f64>) -> Vector3<f64> {
-        turn::<0, 1>((-self.s, self.c), &tw_tr_mul(Self::TW, v))
+        turn::<0, 1>((-self.s, self.c), &permute(Self::TW, true, (*v).into()).into())
     }
 
     /// Q v = R Rz(θ) v.
     #[inline(always)]
     fn q(&self, v: &Vector3<f64>) -> Vector3<f64> {
-        tw_mul(Self::TW, &turn::<0, 1>((self.s, self.c), v))
+        permute(Self::TW, false, turn::<0, 1>((self.s, self.c), v).into()).into()
     }
 
     /// X m = (E ω, E (v − r × ω)).

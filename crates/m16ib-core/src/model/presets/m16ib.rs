@@ -25,11 +25,11 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::Preset;
 use crate::math::consts::{G, NJ, NM};
-use crate::model::bodies::Code;
 use crate::model::chain::Kinematics;
 use crate::model::dh::DhRow;
 use crate::model::inertia::{Inertial, Payload};
 use crate::model::robot::{JointLimits, Names, Robot};
+use crate::model::structure::{self, Code};
 
 /// The name of this preset (`--robot m16ib`).
 pub const NAME: &str = "m16ib";
@@ -77,31 +77,42 @@ pub fn report_orientation() -> Matrix3<f64> {
     Matrix3::new(0.0, -1.0, 0.0, 0.0, 0.0, 1.0, -1.0, 0.0, 0.0)
 }
 
-/// The structure of bodies 1–5 (`crate::model::bodies::Code`) that the fast
-/// recursion (`crate::dynamics::rnea_fast`) is compiled for: twists −90°, 0, 90°,
-/// −90°, 90°; r = (a, ∓b, 0) or (a, 0, b); the zeros of mρ and I_O of [`LINKS`].
-pub const RNEA_STRUCTURE: [Code; 5] = [
-    2 | 0b011 << 2 | 0b011 << 5 | 0b001 << 8,
-    0b001 << 2 | 0b001 << 5,
-    1 | 0b001 << 2 | 0b101 << 5 | 0b010 << 8,
-    2 | 0b010 << 2 | 0b010 << 5,
-    1,
-];
+/// The structure of bodies 1–5 ([`crate::model::structure`]) that the fast
+/// recursions are compiled for (the RNEA, [`crate::dynamics::rnea_fast`], all of
+/// it; the mass matrix and the forward dynamics, [`crate::dynamics::crba`] and
+/// [`crate::dynamics::aba`], the placements' part): derived at compile time from
+/// [`DH`] and [`LINKS`], as [`crate::model::bodies::ChainBodies`] derives it from
+/// the built robot. Twists −90°, 0, 90°, −90°, 90°; p = (a, 0, b); with I_i
+/// diagonal, I_O's off-diagonal products are −m ρ_j ρ_k.
+pub(crate) const STRUCTURE: [Code; 5] = {
+    let mut codes = [0; 5];
+    let mut i = 0;
+    while i < 5 {
+        let (m, [x, y, z], _) = LINKS[i];
+        let p = [DH[i].a, 0.0, DH[i].b];
+        codes[i] = structure::code(
+            structure::dh_twist(DH[i].alpha),
+            p,
+            [m * x, m * y, m * z],
+            [m * x * y, m * x * z, m * y * z],
+        );
+        i += 1;
+    }
+    codes
+};
 
-/// Body 6 as the fast recursion is compiled for it: the twist 0 and r = (0, 0, b)
+/// Body 6 as the fast recursion is compiled for it: the twist and p = (0, 0, b)
 /// of its DH row; any mρ and I_O (they hold the payload's, whatever it is).
-pub const RNEA_BODY6: Code = 0b100 << 2 | 0b111 << 5 | 0b111 << 8;
+pub(crate) const BODY6: Code =
+    structure::code(structure::dh_twist(DH[5].alpha), [DH[5].a, 0.0, DH[5].b], [1.0; 3], [1.0; 3]);
 
-/// The structure of the DH placements M_1 … M_5 that the mass matrix
-/// ([`crate::dynamics::crba`]) is compiled for (codes as `spatial::placement_code` makes them):
-/// twists −90°, 0, 90°, −90°, 90°; p = (a, 0, b) with a ≠ 0 for rows 1–3 and
-/// b ≠ 0 for rows 1 and 4 of [`DH`].
-pub const CRBA_STRUCTURE: [u32; 5] = [2 | 0b101 << 2, 0b001 << 2, 1 | 0b001 << 2, 2 | 0b100 << 2, 1];
-/// The structure of the transforms ^iX_λ(i), i = 1…6, of the spatial chain
-/// (`spatial::XCode`) that the forward dynamics ([`crate::dynamics::aba`]) is
-/// compiled for: twists 0, −90°, 0, 90°, −90°, 90° (R_{i−1}, R_0 = 1 for the
-/// DH base) and r = p_{i−1} = 0, (a, 0, b), (a, 0, 0), (a, 0, 0), (0, 0, b), 0.
-pub const ABA_STRUCTURE: [u32; NJ] = [0, 2 | 0b101 << 2, 0b001 << 2, 1 | 0b001 << 2, 2 | 0b100 << 2, 1];
+/// The placement codes ([`structure::placement`]) of B = 1 and M_1 … M_5: the
+/// structure of the transforms ^iX_λ(i), i = 1…6, that the mass matrix and the
+/// forward dynamics are compiled for.
+pub(crate) const TRANSFORMS: [Code; NJ] = {
+    let p = structure::placements(STRUCTURE);
+    [0, p[0], p[1], p[2], p[3], p[4]]
+};
 
 /// The registry entry ([`super::all`]).
 pub fn preset() -> Preset {
