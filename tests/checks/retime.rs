@@ -6,7 +6,7 @@
 //! implementation, is compared in tests/python/test_retime.py.)
 
 use m16ib_core::jobs::lift::{lift, LiftSpec};
-use m16ib_core::jobs::limits::Limits;
+use m16ib_core::jobs::limits::{Limit, Limits, MotorQuantity, Quantity};
 use m16ib_core::jobs::retime::{retime, RetimeSpec};
 use m16ib_core::model::drives::Drives;
 use m16ib_core::timing::spline::JointSpline;
@@ -78,7 +78,7 @@ fn the_lift_s_path_under_torque_limits_meets_them_at_every_sample() {
     assert!(nearest <= 0.5 * step + 1e-9, "{nearest} rad from the path's midpoint, samples {step} rad apart");
     assert_eq!((tr.q[0], *tr.q.last().unwrap()), (plan.q[0], *plan.q.last().unwrap()));
     // Some torque limit binds somewhere, and the result is faster than the report's 10 s.
-    assert!(r.binding.iter().any(|b| matches!(b.limit, m16ib_core::jobs::retime::Limit::Torque(_))), "{:?}", r.binding);
+    assert!(r.binding.iter().any(|b| matches!(b.limit, Limit::Joint(_, Quantity::Torque))), "{:?}", r.binding);
     assert!(r.profile.duration() < 10.0);
 }
 
@@ -94,7 +94,7 @@ fn drives_bound_the_motion_by_motor_speed_and_peak_torque() {
     for qd in &r.traj.qd {
         assert!(qd.amax() <= 1.0 * (1.0 + 1e-6), "joint speed {} above the motor's 100 rad/s / N", qd.amax());
     }
-    assert!(r.binding.iter().any(|b| matches!(b.limit, m16ib_core::jobs::retime::Limit::MotorSpeed(_))));
+    assert!(r.binding.iter().any(|b| matches!(b.limit, Limit::Motor(_, MotorQuantity::Speed))));
 }
 
 #[test]
@@ -148,7 +148,7 @@ fn the_shortest_cycloid_is_feasible_just_there_and_never_faster_than_topp_ra() {
     let spec = LiftSpec::default();
     let found = shortest_lift(&robot, &spec, &limits, None, 0.0, 250).unwrap();
     let t = found.duration;
-    assert_eq!(found.binding.joint, 2, "{:?}", found.binding);
+    assert_eq!(found.binding.limit.joint(), 2, "{:?}", found.binding);
     // Independently of the search: the lift at T holds every limit, 1e-5 shorter it does not.
     let at = |t: f64| {
         let mut s = spec;

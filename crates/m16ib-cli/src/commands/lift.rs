@@ -144,7 +144,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
              what binds: {} at t = {:.4} s",
             found.duration,
             spec.path.dt,
-            b.name(),
+            b.limit,
             b.t
         );
         found.traj

@@ -116,6 +116,64 @@ impl Quantity {
     }
 }
 
+/// What a motor figure is judged against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MotorQuantity {
+    /// Peak |τ_m| against the motor's peak torque.
+    PeakTorque,
+    /// RMS τ_m (over the duty cycle) against the motor's rated torque.
+    RmsTorque,
+    /// Peak |ω_m| against the motor's top speed.
+    Speed,
+}
+
+impl MotorQuantity {
+    /// Lower-case name, as the JSON summary spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            MotorQuantity::PeakTorque => "motor_peak_torque",
+            MotorQuantity::RmsTorque => "motor_rms_torque",
+            MotorQuantity::Speed => "motor_speed",
+        }
+    }
+}
+
+/// One limit of one joint or of its motor: what a verdict names and what binds
+/// a motion, in the words of the messages and the sweep's table: `joint 2
+/// torque`, `motor 2 peak torque`, `motor 3 rms torque`, `motor 1 speed`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Limit {
+    /// A quantity of joint 1 … 6.
+    Joint(usize, Quantity),
+    /// A figure of motor 1 … 6.
+    Motor(usize, MotorQuantity),
+}
+
+impl Limit {
+    /// The joint (or the joint's motor), 1 … 6.
+    pub fn joint(self) -> usize {
+        match self {
+            Limit::Joint(j, _) | Limit::Motor(j, _) => j,
+        }
+    }
+}
+
+impl fmt::Display for Limit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Limit::Joint(j, q) => write!(f, "joint {j} {}", q.name()),
+            Limit::Motor(j, q) => {
+                let what = match q {
+                    MotorQuantity::PeakTorque => "peak torque",
+                    MotorQuantity::RmsTorque => "rms torque",
+                    MotorQuantity::Speed => "speed",
+                };
+                write!(f, "motor {j} {what}")
+            }
+        }
+    }
+}
+
 /// One exceeded limit: the worst sample of one joint and quantity.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Violation {

@@ -11,7 +11,7 @@
 //! no feasible duration.
 
 use crate::jobs::lift::{lift, LiftSpec};
-use crate::jobs::limits::{Limits, Quantity};
+use crate::jobs::limits::{Limit, Limits, Quantity};
 use crate::jobs::summary::Summary;
 use crate::math::error::{Error, Result};
 use crate::model::drives::Drives;
@@ -22,25 +22,12 @@ use crate::timing::trajectory::Trajectory;
 pub const TOLERANCE: f64 = 1e-7;
 
 /// The limit that stops a shorter motion: the worst excess just below the shortest T.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Binding {
-    /// Joint or motor 1 … 6.
-    pub joint: usize,
-    /// What is exceeded (`speed`, `torque`, `motor_peak_torque`, …).
-    pub quantity: String,
-    /// When, as a time of the shortest motion (s).
+    /// Which limit (`joint 2 torque`, `motor 2 peak torque`, …).
+    pub limit: Limit,
+    /// When, as a time of the shortest motion (s; NaN for the RMS torque, a figure of the whole cycle).
     pub t: f64,
-}
-
-impl Binding {
-    /// `joint 2 torque`, `motor 2 peak torque`, `motor 3 rms torque`, `motor 1 speed`.
-    pub fn name(&self) -> String {
-        let (what, quantity) = match self.quantity.strip_prefix("motor_") {
-            Some(q) => ("motor", q),
-            None => ("joint", self.quantity.as_str()),
-        };
-        format!("{what} {} {}", self.joint, quantity.replace('_', " "))
-    }
 }
 
 /// The shortest lift.
@@ -64,12 +51,12 @@ fn worst(s: &Summary, scale: f64) -> Option<Binding> {
     };
     for v in &s.exceeded {
         let excess = (v.peak.abs() - v.limit.abs()).abs() / v.limit.abs().max(1e-300);
-        consider(excess, Binding { joint: v.joint, quantity: v.quantity.name().into(), t: v.t * scale });
+        consider(excess, Binding { limit: Limit::Joint(v.joint, v.quantity), t: v.t * scale });
     }
     if let Some(m) = &s.motors {
         for e in &m.exceeded {
             let t = e.t.map_or(f64::NAN, |t| t * scale);
-            consider((e.value - e.limit) / e.limit, Binding { joint: e.joint, quantity: e.quantity.name().into(), t });
+            consider((e.value - e.limit) / e.limit, Binding { limit: Limit::Motor(e.joint, e.quantity), t });
         }
     }
     best.map(|(_, b)| b)
@@ -111,7 +98,7 @@ pub fn shortest_lift(
         }
         doublings += 1;
         if doublings > 40 || hi * 2.0 > crate::math::consts::MAX_DURATION {
-            let b = worst(&at_hi.1, 1.0).map(|b| format!("joint {} {}", b.joint, b.quantity)).unwrap_or_default();
+            let b = worst(&at_hi.1, 1.0).map(|b| b.limit.to_string()).unwrap_or_default();
             return Err(Error::invalid(
                 "time",
                 "min",
@@ -157,6 +144,8 @@ pub fn shortest_lift(
             (lo, at_lo) = (mid, at);
         }
     }
-    let binding = worst(&at_lo.1, hi / lo).unwrap_or(Binding { joint: 0, quantity: "none".into(), t: f64::NAN });
+    // The motion just below T exceeds some limit (the bisection keeps it so): the worst binds.
+    let binding = worst(&at_lo.1, hi / lo)
+        .ok_or_else(|| Error::invalid("time", "min", "no limit binds just below the shortest duration"))?;
     Ok(Shortest { duration: hi, traj: at_hi.0, binding })
 }

@@ -28,7 +28,7 @@
 use nalgebra::Vector6;
 
 use crate::dynamics::batch;
-use crate::jobs::limits::Limits;
+use crate::jobs::limits::{Limit, Limits, MotorQuantity, Quantity};
 use crate::math::consts::NJ;
 use crate::math::error::{Error, Result};
 use crate::model::drives::Drives;
@@ -37,56 +37,34 @@ use crate::timing::spline::JointSpline;
 use crate::timing::topp::{topp_ra, Constraints, Profile, Row};
 use crate::timing::trajectory::Trajectory;
 
-/// What a constraint row or speed bound limits.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Limit {
-    /// The joint's speed.
-    Speed(usize),
-    /// The joint's acceleration.
-    Acceleration(usize),
-    /// The joint's torque.
-    Torque(usize),
-    /// The motor's speed.
-    MotorSpeed(usize),
-    /// The motor's peak torque.
-    MotorTorque(usize),
+/// The tag of a constraint row or speed bound ([`Row::tag`]): the quantity in bits 8 and up, the joint below.
+fn tag(limit: Limit) -> u32 {
+    let (kind, j) = match limit {
+        Limit::Joint(j, Quantity::Speed) => (0, j),
+        Limit::Joint(j, Quantity::Acceleration) => (1, j),
+        Limit::Joint(j, Quantity::Torque) => (2, j),
+        Limit::Motor(j, MotorQuantity::Speed) => (3, j),
+        Limit::Motor(j, MotorQuantity::PeakTorque) => (4, j),
+        // Angles and RMS torques are no constraint of the retiming.
+        Limit::Joint(j, Quantity::Angle) => (5, j),
+        Limit::Motor(j, MotorQuantity::RmsTorque) => (6, j),
+    };
+    kind << 8 | j as u32
 }
 
-impl Limit {
-    fn tag(self) -> u32 {
-        let (kind, j) = match self {
-            Limit::Speed(j) => (0, j),
-            Limit::Acceleration(j) => (1, j),
-            Limit::Torque(j) => (2, j),
-            Limit::MotorSpeed(j) => (3, j),
-            Limit::MotorTorque(j) => (4, j),
-        };
-        kind << 8 | j as u32
-    }
-
-    fn from_tag(tag: u32) -> Option<Limit> {
-        let j = (tag & 0xff) as usize;
-        Some(match tag >> 8 {
-            0 => Limit::Speed(j),
-            1 => Limit::Acceleration(j),
-            2 => Limit::Torque(j),
-            3 => Limit::MotorSpeed(j),
-            4 => Limit::MotorTorque(j),
-            _ => return None,
-        })
-    }
-}
-
-impl std::fmt::Display for Limit {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Limit::Speed(j) => write!(f, "joint {j} speed"),
-            Limit::Acceleration(j) => write!(f, "joint {j} acceleration"),
-            Limit::Torque(j) => write!(f, "joint {j} torque"),
-            Limit::MotorSpeed(j) => write!(f, "motor {j} speed"),
-            Limit::MotorTorque(j) => write!(f, "motor {j} peak torque"),
-        }
-    }
+/// The limit of a tag ([`tag`]); `None` for a row of no limit.
+fn from_tag(tag: u32) -> Option<Limit> {
+    let j = (tag & 0xff) as usize;
+    Some(match tag >> 8 {
+        0 => Limit::Joint(j, Quantity::Speed),
+        1 => Limit::Joint(j, Quantity::Acceleration),
+        2 => Limit::Joint(j, Quantity::Torque),
+        3 => Limit::Motor(j, MotorQuantity::Speed),
+        4 => Limit::Motor(j, MotorQuantity::PeakTorque),
+        5 => Limit::Joint(j, Quantity::Angle),
+        6 => Limit::Motor(j, MotorQuantity::RmsTorque),
+        _ => return None,
+    })
 }
 
 /// A stretch of the motion where one limit binds.
@@ -194,13 +172,16 @@ fn stage(st: &mut Constraints, at: &Point, limits: &Limits, drives: Option<&Driv
         let joint = j + 1;
         if let Some(v) = limits.qd_max[j] {
             if d1[j] != 0.0 {
-                st.bound_x((v * inv_d1[j]).powi(2), Limit::Speed(joint).tag());
+                st.bound_x((v * inv_d1[j]).powi(2), tag(Limit::Joint(joint, Quantity::Speed)));
             }
         }
         if let Some(d) = drives {
             if let Some(w) = d.max_speed[j] {
                 if d1[j] != 0.0 {
-                    st.bound_x((w * k / (d.gear_ratio[j] * d1[j])).powi(2), Limit::MotorSpeed(joint).tag());
+                    st.bound_x(
+                        (w * k / (d.gear_ratio[j] * d1[j])).powi(2),
+                        tag(Limit::Motor(joint, MotorQuantity::Speed)),
+                    );
                 }
             }
         }
@@ -208,11 +189,13 @@ fn stage(st: &mut Constraints, at: &Point, limits: &Limits, drives: Option<&Driv
     for j in 0..NJ {
         let joint = j + 1;
         if let Some(acc) = limits.qdd_max[j] {
-            let row = Row { a: d1[j], b: d2[j], lo: -acc, hi: acc, tag: Limit::Acceleration(joint).tag() };
+            let row =
+                Row { a: d1[j], b: d2[j], lo: -acc, hi: acc, tag: tag(Limit::Joint(joint, Quantity::Acceleration)) };
             st.push_with_inverse(row, inv_d1[j]);
         }
         if let Some(t) = limits.tau_max[j] {
-            let row = Row { a: a[j], b: b[j], lo: -t - c[j], hi: t - c[j], tag: Limit::Torque(joint).tag() };
+            let row =
+                Row { a: a[j], b: b[j], lo: -t - c[j], hi: t - c[j], tag: tag(Limit::Joint(joint, Quantity::Torque)) };
             st.push_with_inverse(row, inv_a[j]);
         }
         if let Some(d) = drives {
@@ -227,7 +210,7 @@ fn stage(st: &mut Constraints, at: &Point, limits: &Limits, drives: Option<&Driv
                         b: jm * n * d2[j] + k * b[j],
                         lo: -(p - friction) - k * c[j],
                         hi: (p - friction) - k * c[j],
-                        tag: Limit::MotorTorque(joint).tag(),
+                        tag: tag(Limit::Motor(joint, MotorQuantity::PeakTorque)),
                     });
                 }
             }
@@ -370,7 +353,7 @@ fn bindings(profile: &Profile, stages: &Constraints) -> Vec<Binding> {
     let mut out: Vec<Binding> = Vec::new();
     for i in 0..profile.u.len().min(stages.points()) {
         let best = stages.tightest(i, profile.u[i], profile.x[i]);
-        let Some(limit) = Limit::from_tag(best.1) else { continue };
+        let Some(limit) = from_tag(best.1) else { continue };
         let (s, t) = ((profile.s[i], profile.s[i + 1]), (profile.t[i], profile.t[i + 1]));
         match out.last_mut() {
             Some(b) if b.limit == limit => {
@@ -550,4 +533,25 @@ pub fn retime_line(
         return Err(Error::invalid("profile", "optimal", format!("at σ = {x:.6} of the line: {e}")));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_limit_survives_its_tag_and_no_tag_is_shared() {
+        let mut tags = std::collections::BTreeSet::new();
+        for j in 1..=NJ {
+            let joint = Quantity::ALL.map(|q| Limit::Joint(j, q));
+            let motor =
+                [MotorQuantity::PeakTorque, MotorQuantity::RmsTorque, MotorQuantity::Speed].map(|q| Limit::Motor(j, q));
+            for l in joint.into_iter().chain(motor) {
+                assert_eq!(from_tag(tag(l)), Some(l));
+                assert!(tags.insert(tag(l)), "{l} shares its tag");
+            }
+        }
+        // A row of no limit.
+        assert_eq!(from_tag(u32::MAX), None);
+    }
 }

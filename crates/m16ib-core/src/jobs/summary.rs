@@ -16,7 +16,7 @@ use std::fmt;
 use nalgebra::Vector6;
 
 use crate::dynamics::motor::motor_torques;
-use crate::jobs::limits::{check_limits, Limits, Violation};
+use crate::jobs::limits::{check_limits, Limits, MotorQuantity, Violation};
 use crate::math::consts::NJ;
 use crate::math::error::{Error, Result};
 use crate::model::drives::Drives;
@@ -62,28 +62,6 @@ pub struct Summary {
     pub ik_iterations: Option<usize>,
     /// The motor figures, with drives ([`Summary::with_motors`]).
     pub motors: Option<Motors>,
-}
-
-/// What a motor figure is judged against.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MotorQuantity {
-    /// Peak |τ_m| against the motor's peak torque.
-    PeakTorque,
-    /// RMS τ_m (over the duty cycle) against the motor's rated torque.
-    RmsTorque,
-    /// Peak |ω_m| against the motor's top speed.
-    Speed,
-}
-
-impl MotorQuantity {
-    /// Lower-case name, as the JSON summary spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            MotorQuantity::PeakTorque => "motor_peak_torque",
-            MotorQuantity::RmsTorque => "motor_rms_torque",
-            MotorQuantity::Speed => "motor_speed",
-        }
-    }
 }
 
 /// A motor figure beyond its limit.

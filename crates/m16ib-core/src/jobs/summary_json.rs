@@ -45,8 +45,8 @@
 
 use serde_json::{json, Value};
 
-use crate::jobs::limits::Quantity;
-use crate::jobs::summary::{MotorQuantity, Motors, Summary};
+use crate::jobs::limits::{MotorQuantity, Quantity};
+use crate::jobs::summary::{Motors, Summary};
 use crate::math::error::{Error, Result};
 use crate::model::robot::Robot;
 

@@ -27,7 +27,7 @@
 //! - `binding`: the first exceeded limit (joint limits by joint, then the motors'), else the
 //!   tightest: the largest use among the speed, acceleration and torque limits and the motors'
 //!   (the joint range, which neither mass nor time moves, has its own column). `joint 2 torque`,
-//!   `motor 2 peak torque`. With `--time min`, what stops a shorter motion ([`Binding::name`]).
+//!   `motor 2 peak torque`. With `--time min`, what stops a shorter motion ([`Limit`]).
 //! - `feasible`: the lift exists and exceeds no limit; `reason`: why not (the error, or the
 //!   first exceeded limit), empty when feasible.
 //! - `time`: the duration of the row's lift (with `--time min` the shortest, also in `min_time`).
@@ -41,8 +41,8 @@ use std::sync::OnceLock;
 
 use crate::io::csv::push_f64;
 use crate::jobs::lift::{lift, LiftSpec};
-use crate::jobs::limits::{Limits, Quantity};
-use crate::jobs::min_time::{shortest_lift, Binding};
+use crate::jobs::limits::{Limit, Limits, MotorQuantity, Quantity};
+use crate::jobs::min_time::shortest_lift;
 use crate::jobs::summary::{square_integral, Summary};
 use crate::math::consts::NJ;
 use crate::math::error::{Error, Number, Result};
@@ -500,7 +500,7 @@ fn evaluate(robot: &Robot, spec: &SweepSpec, mass: f64, height: f64, time: Optio
                     height,
                     time: duration,
                     feasible: true,
-                    binding: binding.name(),
+                    binding: binding.limit.to_string(),
                     figures: Some(figures(&traj, &summary)),
                     min_time: duration,
                     reason: String::new(),
@@ -540,11 +540,10 @@ fn figures(traj: &Trajectory, s: &Summary) -> Figures {
 /// The first exceeded limit's name and description: joint limits by joint, then the motors'.
 fn first_exceeded(s: &Summary) -> Option<(String, String)> {
     if let Some(v) = s.exceeded.first() {
-        return Some((format!("joint {} {}", v.joint, v.quantity.name()), format!("exceeded: {v}")));
+        return Some((Limit::Joint(v.joint, v.quantity).to_string(), format!("exceeded: {v}")));
     }
     let m = s.motors.as_ref()?.exceeded.first()?;
-    let b = Binding { joint: m.joint, quantity: m.quantity.name().into(), t: m.t.unwrap_or(f64::NAN) };
-    Some((b.name(), format!("exceeded: {m}")))
+    Some((Limit::Motor(m.joint, m.quantity).to_string(), format!("exceeded: {m}")))
 }
 
 /// The limit used most (peak / limit) among the speed, acceleration and torque limits and the
@@ -561,15 +560,16 @@ fn tightest(limits: &Limits, traj: &Trajectory, s: &Summary) -> String {
         let peaks = [s.joints[i].speed.value, peak_qdd, s.joints[i].torque.value];
         for (q, peak) in [Quantity::Speed, Quantity::Acceleration, Quantity::Torque].into_iter().zip(peaks) {
             if let Some(l) = limits.of(q)[i] {
-                consider(peak / l, &|| format!("joint {} {}", i + 1, q.name()));
+                consider(peak / l, &|| Limit::Joint(i + 1, q).to_string());
             }
         }
     }
     if let Some(m) = &s.motors {
         for (i, j) in m.joints.iter().enumerate() {
-            for (u, what) in j.utilisation().into_iter().zip(["rms torque", "peak torque", "speed"]) {
+            let what = [MotorQuantity::RmsTorque, MotorQuantity::PeakTorque, MotorQuantity::Speed];
+            for (u, q) in j.utilisation().into_iter().zip(what) {
                 if let Some(u) = u {
-                    consider(u, &|| format!("motor {} {what}", i + 1));
+                    consider(u, &|| Limit::Motor(i + 1, q).to_string());
                 }
             }
         }
