@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use m16ib_core::jobs::lift::LiftSpec;
-use m16ib_core::jobs::sweep::{self, Axis, Row, SweepSpec, Times};
+use m16ib_core::jobs::sweep::{self, Axis, Point, SweepSpec, Times};
 use m16ib_core::math::error::Number;
 use m16ib_core::timing::path::LinePath;
 use m16ib_core::{model::presets, Error, Result};
@@ -179,22 +179,22 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
 }
 
 /// The largest peak |τ_i| of a row (N·m; NaN without a lift).
-fn most_loaded(r: &Row) -> f64 {
+fn most_loaded(r: &Point) -> f64 {
     r.figures.as_ref().map_or(f64::NAN, |f| f.peak_tau.iter().copied().fold(f64::NEG_INFINITY, f64::max))
 }
 
 /// The heat maps: per height, feasibility and the most loaded joint's peak torque over mass ×
 /// time (`sweep_height_<H>m.png`); with `--time min`, the shortest time over mass × height.
-fn heat_maps(spec: &SweepSpec, rows: &[Row], robot: &str) -> Result<Vec<(String, Vec<u8>)>> {
+fn heat_maps(spec: &SweepSpec, rows: &[Point], robot: &str) -> Result<Vec<(String, Vec<u8>)>> {
     let masses = &spec.mass.0;
     let mut out = Vec::new();
     match &spec.time {
         Times::Fixed(times) => {
             let (nm, nt) = (masses.len(), times.0.len());
             for (ih, &h) in spec.height.0.iter().enumerate() {
-                // Row of (mass m, height ih, time t): (m · heights + ih) · times + t.
+                // The point of (mass m, height ih, time t) is number (m · heights + ih) · times + t.
                 let at = |m: usize, t: usize| &rows[(m * spec.height.0.len() + ih) * nt + t];
-                let cells: Vec<&Row> =
+                let cells: Vec<&Point> =
                     (0..nt).flat_map(|t| (0..nm).map(move |m| (m, t))).map(|(m, t)| at(m, t)).collect();
                 let values: Vec<f64> = cells.iter().map(|r| most_loaded(r)).collect();
                 let feasible: Vec<bool> = cells.iter().map(|r| r.feasible).collect();
@@ -215,7 +215,7 @@ fn heat_maps(spec: &SweepSpec, rows: &[Row], robot: &str) -> Result<Vec<(String,
         }
         Times::Min => {
             let (nm, nh) = (masses.len(), spec.height.0.len());
-            let cells: Vec<&Row> = (0..nh).flat_map(|h| (0..nm).map(move |m| &rows[m * nh + h])).collect();
+            let cells: Vec<&Point> = (0..nh).flat_map(|h| (0..nm).map(move |m| &rows[m * nh + h])).collect();
             let values: Vec<f64> = cells.iter().map(|r| r.min_time).collect();
             let feasible: Vec<bool> = cells.iter().map(|r| r.feasible).collect();
             let subtitle =

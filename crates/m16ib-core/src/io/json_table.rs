@@ -7,7 +7,7 @@
 //! would silently replace the first), every array six entries long, every
 //! number finite. Errors are [`Error::Parse`] with the line of the offending
 //! key or entry; the caller checks each value's domain with the line kept
-//! for it ([`Row::lines`]).
+//! for it ([`Entry::lines`]).
 
 use std::fmt;
 
@@ -19,7 +19,7 @@ use crate::math::error::{Error, Result};
 
 /// One key of the table and its six entries.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Row {
+pub struct Entry {
     /// The key (one of the expected ones).
     pub key: &'static str,
     /// The line of the key's array.
@@ -30,7 +30,7 @@ pub struct Row {
     pub lines: [usize; NJ],
 }
 
-impl Row {
+impl Entry {
     /// An [`Error::Parse`] about joint `j` (0-based) of this row: "`key`: joint j+1: reason".
     pub fn error(&self, j: usize, reason: impl fmt::Display) -> Error {
         Error::parse(self.lines[j], format!("`{}`: joint {}: {reason}", self.key, j + 1))
@@ -90,10 +90,10 @@ fn json_message(e: &serde_json::Error) -> String {
 /// assert_eq!(rows[0].values[3], None);
 /// assert!(parse_table("{\"a\": [1, 2, 3, 4, 5, 6], \"a\": [1, 2, 3, 4, 5, 6]}", "test", &["a"]).is_err());
 /// ```
-pub fn parse_table(text: &str, what: &str, keys: &[&'static str]) -> Result<Vec<Row>> {
+pub fn parse_table(text: &str, what: &str, keys: &[&'static str]) -> Result<Vec<Entry>> {
     let entries: Entries = serde_json::from_str(text)
         .map_err(|e| Error::parse(e.line().max(1), format!("not a {what} file: {}", json_message(&e))))?;
-    let mut rows: Vec<Row> = Vec::new();
+    let mut rows: Vec<Entry> = Vec::new();
     let mut comment_seen = false;
     for (key, raw) in entries.0 {
         let line = line_of(text, offset_in(text, raw.get()));
@@ -122,7 +122,7 @@ pub fn parse_table(text: &str, what: &str, keys: &[&'static str]) -> Result<Vec<
         if items.len() != NJ {
             return Err(bad(line, format!("expected {NJ} entries (joints 1…6), found {}", items.len())));
         }
-        let mut row = Row { key: name, line, values: [None; NJ], lines: [line; NJ] };
+        let mut row = Entry { key: name, line, values: [None; NJ], lines: [line; NJ] };
         for (j, item) in items.iter().enumerate() {
             let s = item.get();
             row.lines[j] = line_of(text, offset_in(text, s));

@@ -34,10 +34,10 @@ use crate::math::error::{Error, Result};
 use crate::model::drives::Drives;
 use crate::model::robot::Robot;
 use crate::timing::spline::JointSpline;
-use crate::timing::topp::{topp_ra, Constraints, Profile, Row};
+use crate::timing::topp::{topp_ra, Constraint, Constraints, Profile};
 use crate::timing::trajectory::Trajectory;
 
-/// The tag of a constraint row or speed bound ([`Row::tag`]): the quantity in bits 8 and up, the joint below.
+/// The tag of a constraint row or speed bound ([`Constraint::tag`]): the quantity in bits 8 and up, the joint below.
 fn tag(limit: Limit) -> u32 {
     let (kind, j) = match limit {
         Limit::Joint(j, Quantity::Speed) => (0, j),
@@ -189,13 +189,23 @@ fn stage(st: &mut Constraints, at: &Point, limits: &Limits, drives: Option<&Driv
     for j in 0..NJ {
         let joint = j + 1;
         if let Some(acc) = limits.qdd_max[j] {
-            let row =
-                Row { a: d1[j], b: d2[j], lo: -acc, hi: acc, tag: tag(Limit::Joint(joint, Quantity::Acceleration)) };
+            let row = Constraint {
+                a: d1[j],
+                b: d2[j],
+                lo: -acc,
+                hi: acc,
+                tag: tag(Limit::Joint(joint, Quantity::Acceleration)),
+            };
             st.push_with_inverse(row, inv_d1[j]);
         }
         if let Some(t) = limits.tau_max[j] {
-            let row =
-                Row { a: a[j], b: b[j], lo: -t - c[j], hi: t - c[j], tag: tag(Limit::Joint(joint, Quantity::Torque)) };
+            let row = Constraint {
+                a: a[j],
+                b: b[j],
+                lo: -t - c[j],
+                hi: t - c[j],
+                tag: tag(Limit::Joint(joint, Quantity::Torque)),
+            };
             st.push_with_inverse(row, inv_a[j]);
         }
         if let Some(d) = drives {
@@ -205,7 +215,7 @@ fn stage(st: &mut Constraints, at: &Point, limits: &Limits, drives: Option<&Driv
                 let speed = if x_max.is_finite() { n * d1[j].abs() * x_max.sqrt() } else { 0.0 };
                 let friction = d.coulomb[j] + d.viscous[j] * speed;
                 for k in [1.0 / (n * eta), eta / n] {
-                    st.push(Row {
+                    st.push(Constraint {
                         a: jm * n * d1[j] + k * a[j],
                         b: jm * n * d2[j] + k * b[j],
                         lo: -(p - friction) - k * c[j],

@@ -1,7 +1,7 @@
 //! `m16ib sweep`: the envelope of the report's lift over payload mass ×
 //! height × duration. Each grid point is exactly the job of `m16ib lift` for
 //! that point alone ([`lift`], or [`shortest_lift`] for `--time min`, then
-//! [`Summary::judge`]), condensed into one [`Row`] of figures: the peak and
+//! [`Summary::judge`]), condensed into one [`Point`] of figures: the peak and
 //! RMS joint torques, the speed use, the smallest range margin, with drives
 //! the motors' figures, and which limit binds.
 //!
@@ -13,7 +13,7 @@
 //! (an IK failure, a singular Jacobian, a branch jump) is a row with
 //! `feasible` false and the reason, never an abort.
 //!
-//! The table ([`header`], [`Row::cells`], [`to_csv_string`]):
+//! The table ([`header`], [`Point::cells`], [`to_csv_string`]):
 //! `mass,height,time,feasible,binding,peak_tau1..6,rms_tau1..6,speed_use1..6,range_margin_deg`,
 //! with drives `peak_tau_motor1..6,rms_tau_motor1..6,peak_speed_motor_rpm1..6`,
 //! with `--time min` `min_time`, and last `reason`:
@@ -237,7 +237,7 @@ impl SweepSpec {
 
 /// The figures of one grid point (see the module doc).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Row {
+pub struct Point {
     /// Payload (kg).
     pub mass: f64,
     /// Height (m).
@@ -303,7 +303,7 @@ pub fn header(drives: bool, min: bool) -> Vec<String> {
     h
 }
 
-impl Row {
+impl Point {
     /// The row's fields in the order of [`header`] (`drives`, `min` as there).
     pub fn cells(&self, drives: bool, min: bool) -> Vec<Cell> {
         let nan = [f64::NAN; NJ];
@@ -333,8 +333,8 @@ impl Row {
         c
     }
 
-    fn failed(mass: f64, height: f64, time: f64, e: &Error) -> Row {
-        Row {
+    fn failed(mass: f64, height: f64, time: f64, e: &Error) -> Point {
+        Point {
             mass,
             height,
             time,
@@ -349,7 +349,7 @@ impl Row {
 
 /// The CSV text of `rows` ([`header`], then one line per row; numbers as in `lift.csv`,
 /// the shortest decimal that reads back to the same f64).
-pub fn to_csv_string(rows: &[Row], drives: bool, min: bool) -> String {
+pub fn to_csv_string(rows: &[Point], drives: bool, min: bool) -> String {
     let mut s = header(drives, min).join(",");
     s.push('\n');
     for row in rows {
@@ -407,7 +407,7 @@ pub fn sweep(
     spec: &SweepSpec,
     rows: Range<usize>,
     monitor: &mut dyn FnMut(usize) -> bool,
-) -> Result<Vec<Row>> {
+) -> Result<Vec<Point>> {
     spec.validate()?;
     let n = spec.points();
     if rows.start > rows.end || rows.end > n {
@@ -425,7 +425,7 @@ pub fn sweep(
         ));
     }
     let total = rows.len();
-    let slots: Vec<OnceLock<Row>> = (0..total).map(|_| OnceLock::new()).collect();
+    let slots: Vec<OnceLock<Point>> = (0..total).map(|_| OnceLock::new()).collect();
     let (next, done, stop) = (AtomicUsize::new(0), AtomicUsize::new(0), AtomicBool::new(false));
     // Takes the next point, evaluates it, stores its row; false when none is left or stopped.
     let work = || {
@@ -453,7 +453,7 @@ pub fn sweep(
             }
         }
     });
-    let rows: Vec<Row> = slots.into_iter().filter_map(OnceLock::into_inner).collect();
+    let rows: Vec<Point> = slots.into_iter().filter_map(OnceLock::into_inner).collect();
     if stop.load(Ordering::Relaxed) || rows.len() < total {
         return Err(Error::SweepInterrupted { done: rows.len(), total });
     }
@@ -461,7 +461,7 @@ pub fn sweep(
 }
 
 /// The row of one grid point: `m16ib lift` for it alone.
-fn evaluate(robot: &Robot, spec: &SweepSpec, mass: f64, height: f64, time: Option<f64>) -> Row {
+fn evaluate(robot: &Robot, spec: &SweepSpec, mass: f64, height: f64, time: Option<f64>) -> Point {
     let mut lift_spec = spec.lift;
     lift_spec.path.height = height;
     let (limits, drives) = (&spec.limits, spec.drives.as_ref());
@@ -476,7 +476,7 @@ fn evaluate(robot: &Robot, spec: &SweepSpec, mass: f64, height: f64, time: Optio
                         Some(e) => e,
                         None => (tightest(limits, &traj, &summary), String::new()),
                     };
-                    Row {
+                    Point {
                         mass,
                         height,
                         time: t,
@@ -487,7 +487,7 @@ fn evaluate(robot: &Robot, spec: &SweepSpec, mass: f64, height: f64, time: Optio
                         reason,
                     }
                 }
-                Err(e) => Row::failed(mass, height, t, &e),
+                Err(e) => Point::failed(mass, height, t, &e),
             }
         }
         None => {
@@ -495,7 +495,7 @@ fn evaluate(robot: &Robot, spec: &SweepSpec, mass: f64, height: f64, time: Optio
             let shortest = shortest_lift(robot, &lift_spec, limits, drives, spec.dwell, samples)
                 .and_then(|s| Ok((Summary::judge(robot, limits, s.traj, drives, spec.dwell)?, s.duration, s.binding)));
             match shortest {
-                Ok(((traj, summary), duration, binding)) => Row {
+                Ok(((traj, summary), duration, binding)) => Point {
                     mass,
                     height,
                     time: duration,
@@ -505,7 +505,7 @@ fn evaluate(robot: &Robot, spec: &SweepSpec, mass: f64, height: f64, time: Optio
                     min_time: duration,
                     reason: String::new(),
                 },
-                Err(e) => Row::failed(mass, height, f64::NAN, &e),
+                Err(e) => Point::failed(mass, height, f64::NAN, &e),
             }
         }
     }

@@ -35,7 +35,7 @@ use crate::math::error::{Error, Result};
 
 /// One constraint row: lo ≤ a·u + b·x ≤ hi, and what it limits (for reports).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Row {
+pub struct Constraint {
     /// Coefficient of u = s̈.
     pub a: f64,
     /// Coefficient of x = ṡ².
@@ -306,7 +306,7 @@ impl Constraints {
     /// # Panics
     /// Before [`Constraints::next_point`], or past the `rows` of [`Constraints::with_capacity`].
     #[inline(always)]
-    pub fn push(&mut self, r: Row) {
+    pub fn push(&mut self, r: Constraint) {
         self.push_with_inverse(r, 1.0 / r.a);
     }
 
@@ -314,7 +314,7 @@ impl Constraints {
     /// several rows computed together take a few SIMD divisions instead of
     /// one division each.
     #[inline(always)]
-    pub fn push_with_inverse(&mut self, r: Row, inv_a: f64) {
+    pub fn push_with_inverse(&mut self, r: Constraint, inv_a: f64) {
         let (rows, w) = (self.rows, self.width);
         let i = self.points.len().wrapping_sub(1);
         let Some(p) = self.points.last_mut() else {
@@ -427,7 +427,7 @@ impl Constraints {
 
 /// True when the row bounds u: a ≠ 0 and not negligible beside b (else it
 /// bounds x alone).
-fn bounds_u(r: &Row) -> bool {
+fn bounds_u(r: &Constraint) -> bool {
     r.a != 0.0 && r.a.abs() > 1e-12 * r.b.abs()
 }
 
