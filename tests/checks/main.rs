@@ -4,6 +4,7 @@
 //! the independent references they share.
 
 mod architecture;
+mod choices;
 mod drives;
 mod dynamics;
 mod fast_paths;

@@ -233,3 +233,27 @@ def test_too_large_a_batch_is_a_memory_error(robot, method):
     args = (huge,) if method == "fk" else (huge, huge, huge)
     with pytest.raises(MemoryError):
         getattr(robot, method)(*args)
+
+
+@pytest.mark.parametrize(
+    "call, values",
+    [
+        (lambda r: m16ib.lift(rates=r), ["exact", "finite-difference", "finite-difference-filtered"]),
+        (
+            lambda r: m16ib.Robot.m16ib().ik(np.eye(4), Z, orientation_task=r),
+            ["none", "along-tool-axis", "normal-to-tool-axis", "full"],
+        ),
+    ],
+)
+def test_a_bad_choice_lists_every_value(call, values):
+    with pytest.raises(ValueError) as e:
+        call("magic")
+    msg = str(e.value)
+    for v in values:
+        assert f"'{v}'" in msg, msg
+
+
+def test_choices_take_underscores_for_hyphens():
+    a = m16ib.lift(rates="finite_difference_filtered", time=2.0)
+    b = m16ib.lift(rates="finite-difference-filtered", time=2.0)
+    np.testing.assert_array_equal(a.qd, b.qd)

@@ -5,7 +5,9 @@
 use std::net::{SocketAddr, ToSocketAddrs};
 use std::path::PathBuf;
 
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
+use m16ib_core::math::choice::Choice;
 
 /// Plan a FANUC M-16iB motion and report every joint motor's torque.
 #[derive(Debug, Parser)]
@@ -99,6 +101,13 @@ pub struct VisualArgs {
 fn parse_live(s: &str) -> Result<SocketAddr, String> {
     let mut addresses = s.to_socket_addrs().map_err(|e| format!("not a HOST:PORT address ({e})"))?;
     addresses.next().ok_or_else(|| format!("{s} resolves to no address"))
+}
+
+/// The value parser of a setting the core names ([`Choice`]): its values and their help
+/// lines as clap's possible values, so that `--help` and the error for a bad value list them.
+pub fn choice<T: Choice>() -> impl TypedValueParser<Value = T> {
+    PossibleValuesParser::new(T::ALL.iter().map(|c| PossibleValue::new(c.name()).help(c.about())))
+        .try_map(|s| T::from_name(&s).ok_or("not one of the possible values"))
 }
 
 /// `--limits` and `--strict`, shared by `lift` and `dynamics`.

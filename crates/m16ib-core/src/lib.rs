@@ -34,7 +34,8 @@
 //!
 //! | layer | module | what |
 //! |---|---|---|
-//! | [`math`] | [`consts`](math::consts) | `NJ`, `NM`, `G`, the bounds of inputs and of a job's memory |
+//! | [`math`] | [`choice`](math::choice) | `Choice`: the settings a user picks by name, each value's name and help line |
+//! |  | [`consts`](math::consts) | `NJ`, `NM`, `G`, the bounds of inputs and of a job's memory |
 //! |  | [`error`](math::error) | the one error type, every variant with named fields |
 //! |  | [`pose`](math::pose) | `Pose`, its check, the rotation log and the pose error |
 //! |  | [`trig`](math::trig) | sin and cos together, fast; atan2 side by side |

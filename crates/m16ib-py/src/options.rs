@@ -7,6 +7,7 @@ use m16ib_core::jobs::lift::LiftSpec;
 use m16ib_core::jobs::limits::{parse_limits, read_limits, Limits};
 use m16ib_core::kinematics::ik::{IkOptions, TaskSelection};
 use m16ib_core::kinematics::rates::RateMethod;
+use m16ib_core::math::choice::Choice;
 use m16ib_core::timing::path::LinePath;
 use m16ib_core::Robot;
 use pyo3::exceptions::PyTypeError;
@@ -51,70 +52,42 @@ pub fn count(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<usize> {
 /// A task selection: `"none"`, `"along-tool-axis"`, `"normal-to-tool-axis"`,
 /// `"full"`, or the report's numbers 0 … 3.
 pub fn task(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<TaskSelection> {
-    let bad = || {
-        value_error(
-            name,
-            format!(
-                "expected 'none', 'along-tool-axis', 'normal-to-tool-axis', 'full' or 0, 1, 2, 3, got {}",
-                obj.repr().map(|r| r.to_string()).unwrap_or_default()
-            ),
-        )
-    };
-    if let Ok(s) = obj.extract::<String>() {
-        return match s.replace('_', "-").as_str() {
-            "none" => Ok(TaskSelection::None),
-            "along-tool-axis" => Ok(TaskSelection::AlongToolAxis),
-            "normal-to-tool-axis" => Ok(TaskSelection::NormalToToolAxis),
-            "full" => Ok(TaskSelection::Full),
-            _ => Err(bad()),
-        };
+    if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBool>() {
+        return choice(obj, name).map_err(|_| bad_task(obj, name));
     }
-    if obj.is_instance_of::<PyBool>() {
-        return Err(bad());
-    }
-    match obj.extract::<i64>().map_err(|_| bad())? {
+    match obj.extract::<i64>().map_err(|_| bad_task(obj, name))? {
         0 => Ok(TaskSelection::None),
         1 => Ok(TaskSelection::AlongToolAxis),
         2 => Ok(TaskSelection::NormalToToolAxis),
         3 => Ok(TaskSelection::Full),
-        _ => Err(bad()),
+        _ => Err(bad_task(obj, name)),
     }
 }
 
-/// `"exact"`, `"finite-difference"` or `"finite-difference-filtered"`.
+fn bad_task(obj: &Bound<'_, PyAny>, name: &str) -> PyErr {
+    let got = obj.repr().map(|r| r.to_string()).unwrap_or_default();
+    value_error(name, format!("expected {} or 0, 1, 2, 3, got {got}", TaskSelection::names()))
+}
+
+/// A setting the core names ([`Choice`]): its name as a string, underscores allowed
+/// for hyphens (`"finite_difference"`); else a `ValueError` naming `name` and listing the values.
+pub fn choice<T: Choice>(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<T> {
+    let s = if obj.is_instance_of::<PyString>() { obj.extract::<String>().unwrap_or_default() } else { String::new() };
+    T::from_name(&s.replace('_', "-")).ok_or_else(|| {
+        let got = obj.repr().map(|r| r.to_string()).unwrap_or_default();
+        value_error(name, format!("expected {}, got {got}", T::names()))
+    })
+}
+
+/// `lift`'s rates: `"exact"`, `"finite-difference"` or `"finite-difference-filtered"`.
 pub fn rate_method(obj: &Bound<'_, PyAny>) -> PyResult<RateMethod> {
-    let s = obj.extract::<String>().unwrap_or_default();
-    match s.replace('_', "-").as_str() {
-        "exact" => Ok(RateMethod::Exact),
-        "finite-difference" => Ok(RateMethod::FiniteDifference),
-        "finite-difference-filtered" => Ok(RateMethod::FiniteDifferenceFiltered),
-        _ => Err(value_error(
-            "rates",
-            format!(
-                "expected 'exact', 'finite-difference' or 'finite-difference-filtered', got {}",
-                obj.repr().map(|r| r.to_string()).unwrap_or_default()
-            ),
-        )),
-    }
+    choice(obj, "rates")
 }
 
 /// `dynamics`' rates, as the CLI's `m16ib dynamics --rates`: `"central"`,
-/// `"backward"`, `"backward-filtered"` or `"file"` (underscores for hyphens allowed).
+/// `"backward"`, `"backward-filtered"` or `"file"`.
 pub fn sample_rates(obj: &Bound<'_, PyAny>) -> PyResult<SampleRates> {
-    let s = if obj.is_instance_of::<PyString>() { obj.extract::<String>().unwrap_or_default() } else { String::new() };
-    match s.replace('_', "-").as_str() {
-        "central" => Ok(SampleRates::Central),
-        "backward" => Ok(SampleRates::Backward),
-        "backward-filtered" => Ok(SampleRates::BackwardFiltered),
-        "file" => Ok(SampleRates::Given),
-        _ => Err(value_error(
-            "rates",
-            format!(
-                "expected 'central', 'backward', 'backward-filtered' or 'file', got {}",
-                obj.repr().map(|r| r.to_string()).unwrap_or_default()
-            ),
-        )),
-    }
+    choice(obj, "rates")
 }
 
 /// [`IkOptions`] from the IK keyword arguments in `kwargs` (defaults for the

@@ -1,15 +1,16 @@
 //! `m16ib dynamics`: the joint torques of a trajectory file and its limits verdict.
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 use std::path::Path;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use m16ib_core::jobs::dynamics::{dynamics, read_trajectory, SampleRates};
+use m16ib_core::math::choice::Choice;
 use m16ib_core::{io::csv, Error, Result};
 
-use crate::args::{DrivesArgs, LimitsArgs, RobotArgs, VisualArgs};
+use crate::args::{choice, DrivesArgs, LimitsArgs, RobotArgs, VisualArgs};
 use crate::outputs;
 use crate::robot_arg::load_robot;
 use crate::verdict;
@@ -23,8 +24,8 @@ pub struct DynamicsArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
     /// How joint rates and accelerations are obtained from the samples.
-    #[arg(long, value_enum, default_value_t = SampleRatesArg::Central)]
-    pub rates: SampleRatesArg,
+    #[arg(long, value_parser = choice::<SampleRates>(), default_value = "central")]
+    pub rates: SampleRates,
     /// Output folder (created if needed); receives STEM.csv, STEM.mcap, STEM.layout.json and plots/ (STEM: the input file's stem).
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
@@ -36,19 +37,6 @@ pub struct DynamicsArgs {
     pub visuals: VisualArgs,
 }
 
-/// `dynamics --rates` choices.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SampleRatesArg {
-    /// Second-order central differences, second-order one-sided at both ends.
-    Central,
-    /// Backward differences (the report's Annex), first order.
-    Backward,
-    /// Backward differences and a 4-tap moving average (as the report plots them).
-    BackwardFiltered,
-    /// The qd and qdd columns of the input CSV.
-    File,
-}
-
 pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let (robot, preset) = load_robot(&a.robot, a.limits.strict)?;
@@ -57,14 +45,8 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let stem = outputs::stem_of(&a.trj, "trj")?;
     let target_name = Path::new(&stem).with_extension("csv");
     refuse_overwriting_input(&a.trj, &a.out.join(&target_name))?;
-    let rates = match a.rates {
-        SampleRatesArg::Central => SampleRates::Central,
-        SampleRatesArg::Backward => SampleRates::Backward,
-        SampleRatesArg::BackwardFiltered => SampleRates::BackwardFiltered,
-        SampleRatesArg::File => SampleRates::Given,
-    };
     let input = read_trajectory(&a.trj)?;
-    let traj = dynamics(&robot, &input, rates)?;
+    let traj = dynamics(&robot, &input, a.rates)?;
     let (traj, summary, json) = verdict::summarise(&robot, &limits, traj, drives.as_ref(), a.drives.dwell, "dynamics")?;
     let computed = started.elapsed();
 
@@ -81,7 +63,7 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
         a.trj.display(),
         a.robot.mass,
         traj.dt,
-        a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default(),
+        a.rates.name(),
         a.robot
             .urdf
             .as_ref()

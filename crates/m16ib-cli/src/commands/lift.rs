@@ -10,11 +10,12 @@ use m16ib_core::jobs::min_time::shortest_lift;
 use m16ib_core::jobs::retime::{retime_line, RetimeSpec};
 use m16ib_core::kinematics::configuration::ConfigurationSpec;
 use m16ib_core::kinematics::rates::RateMethod;
+use m16ib_core::math::choice::Choice;
 use m16ib_core::timing::path::LinePath;
 use m16ib_core::{io::csv, io::trj, model::presets, Error, Result, Robot};
 use nalgebra::{Vector3, Vector6};
 
-use crate::args::{finite_f64, DrivesArgs, LimitsArgs, PathArgs, RobotArgs, VisualArgs};
+use crate::args::{choice, finite_f64, DrivesArgs, LimitsArgs, PathArgs, RobotArgs, VisualArgs};
 use crate::outputs;
 use crate::robot_arg::load_robot;
 use crate::verdict;
@@ -44,8 +45,8 @@ pub struct LiftArgs {
     #[arg(long, value_enum, default_value_t = Profile::Cycloid, conflicts_with = "time")]
     pub profile: Profile,
     /// How joint rates and accelerations are obtained.
-    #[arg(long, value_enum, default_value_t = Rates::Exact)]
-    pub rates: Rates,
+    #[arg(long, value_parser = choice::<RateMethod>(), default_value = "exact")]
+    pub rates: RateMethod,
     /// Output folder (created if needed).
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
@@ -64,17 +65,6 @@ pub enum Profile {
     Cycloid,
     /// The time-optimal timing under the limits (TOPP-RA along the exact line).
     Optimal,
-}
-
-/// `--rates` choices.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Rates {
-    /// θ̇ = J⁻¹ẋ, θ̈ = J⁻¹(ẍ − J̇θ̇), exact on the path.
-    Exact,
-    /// Backward differences of the IK samples (the report's Annex).
-    FiniteDifference,
-    /// Backward differences and a 4-tap moving average (as the report plots them).
-    FiniteDifferenceFiltered,
 }
 
 /// `--time`: seconds, or the shortest feasible.
@@ -121,11 +111,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
             duration: time,
             dt: a.path.dt,
         },
-        rates: match a.rates {
-            Rates::Exact => RateMethod::Exact,
-            Rates::FiniteDifference => RateMethod::FiniteDifference,
-            Rates::FiniteDifferenceFiltered => RateMethod::FiniteDifferenceFiltered,
-        },
+        rates: a.rates,
         q0: Vector6::from(a.path.q0.unwrap_or(task.lift_q0)),
         ..LiftSpec::default()
     };
@@ -194,7 +180,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         start.z,
         spec.path.duration,
         spec.path.dt,
-        a.rates.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default()
+        a.rates.name()
     );
     if preset.is_none() {
         if let Some(path) = &a.robot.urdf {

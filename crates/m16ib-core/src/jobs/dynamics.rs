@@ -8,6 +8,7 @@ use std::path::Path;
 use crate::io::csv::read_csv;
 use crate::io::trj::read_trj;
 use crate::kinematics::rates::{finite_difference_rates, RateMethod};
+use crate::math::choice::Choice;
 use crate::math::consts::{JOB_BYTES_PER_SAMPLE, MAX_JOB_BYTES};
 use crate::math::error::{self, Error, Number, Result};
 use crate::model::robot::Robot;
@@ -27,6 +28,32 @@ pub enum SampleRates {
     BackwardFiltered,
     /// The qd and qdd columns of the input (a CSV written by `lift`).
     Given,
+}
+
+impl Choice for SampleRates {
+    const ALL: &'static [SampleRates] =
+        &[SampleRates::Central, SampleRates::Backward, SampleRates::BackwardFiltered, SampleRates::Given];
+
+    /// `file` for [`SampleRates::Given`]: the rates of the input file.
+    fn name(self) -> &'static str {
+        match self {
+            SampleRates::Central => "central",
+            SampleRates::Backward => "backward",
+            SampleRates::BackwardFiltered => "backward-filtered",
+            SampleRates::Given => "file",
+        }
+    }
+
+    fn about(self) -> &'static str {
+        match self {
+            SampleRates::Central => "Second-order central differences, second-order one-sided at both ends",
+            SampleRates::Backward => "Backward differences (the report's Annex), first order",
+            SampleRates::BackwardFiltered => {
+                "Backward differences and a 4-tap moving average (as the report plots them)"
+            }
+            SampleRates::Given => "The qd and qdd columns of the input CSV",
+        }
+    }
 }
 
 /// The trajectory in `path`: a CSV ([`read_csv`]) when the name ends in

@@ -24,6 +24,7 @@ use std::f64::consts::TAU;
 use crate::kinematics::fk::frames;
 use crate::kinematics::jacobian::jacobian_from_frames;
 use crate::kinematics::rates::JacobianSolver;
+use crate::math::choice::Choice;
 use crate::math::consts::NJ;
 use crate::math::error::{Error, Result};
 use crate::math::pose::{check_pose, pose_error, Pose};
@@ -49,6 +50,29 @@ pub enum TaskSelection {
     /// 3: all three (the report's choice for the lift).
     #[default]
     Full,
+}
+
+impl Choice for TaskSelection {
+    const ALL: &'static [TaskSelection] =
+        &[TaskSelection::None, TaskSelection::AlongToolAxis, TaskSelection::NormalToToolAxis, TaskSelection::Full];
+
+    fn name(self) -> &'static str {
+        match self {
+            TaskSelection::None => "none",
+            TaskSelection::AlongToolAxis => "along-tool-axis",
+            TaskSelection::NormalToToolAxis => "normal-to-tool-axis",
+            TaskSelection::Full => "full",
+        }
+    }
+
+    fn about(self) -> &'static str {
+        match self {
+            TaskSelection::None => "None of the three components (the report's 0)",
+            TaskSelection::AlongToolAxis => "The component along the tool axis z_7 (the report's 1)",
+            TaskSelection::NormalToToolAxis => "The two components normal to the tool axis (the report's 2)",
+            TaskSelection::Full => "All three (the report's 3)",
+        }
+    }
 }
 
 impl TaskSelection {

@@ -13,6 +13,7 @@ use nalgebra::{Matrix6, Vector6};
 
 use crate::kinematics::fk::frames;
 use crate::kinematics::jacobian::{jacobian_dot_qdot_from_frames, jacobian_from_frames};
+use crate::math::choice::Choice;
 use crate::math::error::{Error, Result};
 use crate::model::robot::Robot;
 
@@ -29,6 +30,29 @@ pub enum RateMethod {
     FiniteDifference,
     /// Backward differences smoothed by a causal 4-tap moving average, as the Annex plots them.
     FiniteDifferenceFiltered,
+}
+
+impl Choice for RateMethod {
+    const ALL: &'static [RateMethod] =
+        &[RateMethod::Exact, RateMethod::FiniteDifference, RateMethod::FiniteDifferenceFiltered];
+
+    fn name(self) -> &'static str {
+        match self {
+            RateMethod::Exact => "exact",
+            RateMethod::FiniteDifference => "finite-difference",
+            RateMethod::FiniteDifferenceFiltered => "finite-difference-filtered",
+        }
+    }
+
+    fn about(self) -> &'static str {
+        match self {
+            RateMethod::Exact => "θ̇ = J⁻¹ẋ, θ̈ = J⁻¹(ẍ − J̇θ̇), exact on the path",
+            RateMethod::FiniteDifference => "Backward differences of the IK samples (the report's Annex)",
+            RateMethod::FiniteDifferenceFiltered => {
+                "Backward differences and a 4-tap moving average (as the report plots them)"
+            }
+        }
+    }
 }
 
 /// J, LU-factorised once for several right-hand sides; refuses a
