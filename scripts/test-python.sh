@@ -33,9 +33,10 @@ setup() {
     # (tests/python/test_retime.py); dask[distributed]: m16ib.distributed's test on a
     # LocalCluster of two worker processes (the `dask` extra, ~15 MB of pure-Python
     # wheels); pandas: Sweep.to_pandas()'s test (optional for users); ruff: the lint
-    # of every Python file (ruff.toml).
+    # of every Python file (ruff.toml); mypy: its stubtest checks the type stubs
+    # (_m16ib.pyi) against the built extension.
     "$PY" -m pip install --quiet "maturin>=1.9,<2" numpy pytest "toppra==0.6.10" \
-        "dask[distributed]==2026.11.0" "pandas==3.1.2" "ruff==0.17.8"
+        "dask[distributed]==2026.11.0" "pandas==3.1.2" "ruff==0.17.8" "mypy==2.5.0"
     # Optional reference: M16IB_PINOCCHIO=1 also installs Pinocchio (the `pin` wheel, ~500 MB
     # with its dependencies) for the tests that compare against it; they skip without it.
     if [ "${M16IB_PINOCCHIO:-0}" = 1 ]; then
@@ -62,5 +63,6 @@ if [ "${M16IB_PYTHON_SET_UP:-0}" != 1 ]; then
 fi
 phase "Python lint" "$VENV/bin/ruff" check --quiet .
 phase "Python wheel" wheel
+phase "stubtest" "$PY" -m mypy.stubtest m16ib --concise --mypy-config-file crates/m16ib-py/pyproject.toml
 export M16IB_CLI="$CARGO_TARGET_DIR/ci/m16ib" M16IB_EXPECT_BUILD_PROFILE=ci
 phase "pytest" "$PY" -m pytest tests/python "$@"

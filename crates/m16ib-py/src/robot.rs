@@ -283,6 +283,9 @@ impl PyRobot {
     ///         mass, an empty range (the message names the argument and the joint).
     #[staticmethod]
     #[pyo3(signature = (rows, convention = "standard", inertias = None, q_min = None, q_max = None, qd_max = None, gravity = None, payload = None, strict = false))]
+    #[pyo3(
+        text_signature = "(rows, convention='standard', inertias=None, q_min=None, q_max=None, qd_max=None, gravity=None, payload=0.0, strict=False)"
+    )]
     #[allow(clippy::too_many_arguments, reason = "Python keyword arguments, each with a default")]
     fn from_dh(
         py: Python<'_>,
@@ -377,6 +380,7 @@ impl PyRobot {
     ///     OSError: the file cannot be read.
     #[staticmethod]
     #[pyo3(signature = (path, payload = None, strict = false))]
+    #[pyo3(text_signature = "(path, payload=0.0, strict=False)")]
     fn from_file(
         py: Python<'_>,
         path: std::path::PathBuf,
@@ -399,6 +403,7 @@ impl PyRobot {
     /// `Robot(...)` is `Robot.m16ib(...)`.
     #[new]
     #[pyo3(signature = (payload = None, payload_com = None, payload_inertia = None))]
+    #[pyo3(text_signature = "(payload=2.0, payload_com=None, payload_inertia=None)")]
     fn new(
         payload: Option<&Bound<'_, PyAny>>,
         payload_com: Option<&Bound<'_, PyAny>>,

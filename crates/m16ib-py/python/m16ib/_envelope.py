@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import _m16ib
+
+if TYPE_CHECKING:  # pandas is optional: only to_pandas() needs it
+    import pandas as _pandas
 
 
 class SweepResult(dict):
@@ -14,7 +17,7 @@ class SweepResult(dict):
     order: floats (NaN where a row has no figure), ``feasible`` bool, ``binding`` and
     ``reason`` str."""
 
-    def to_pandas(self) -> Any:
+    def to_pandas(self) -> _pandas.DataFrame:
         """The columns as a ``pandas.DataFrame`` (needs pandas)."""
         import pandas as pd
 

@@ -7,22 +7,44 @@ bad shapes, NaN/inf values and non-numeric data raise ValueError naming the argu
 
 import os
 from collections.abc import Sequence
-from typing import Literal, Union
+from typing import Literal, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
-ArrayLike = npt.ArrayLike
-F64Array = npt.NDArray[np.float64]
-Task = Literal["none", "along-tool-axis", "normal-to-tool-axis", "full"] | Literal[0, 1, 2, 3]
-Rates = Literal["exact", "finite-difference", "finite-difference-filtered"]
-SampleRates = Literal["central", "backward", "backward-filtered", "file"]
-PathLike = Union[str, "os.PathLike[str]"]
+_ArrayLike = npt.ArrayLike
+_F64Array = npt.NDArray[np.float64]
+_Task = Literal["none", "along-tool-axis", "normal-to-tool-axis", "full"] | Literal[0, 1, 2, 3]
+_Rates = Literal["exact", "finite-difference", "finite-difference-filtered"]
+_SampleRates = Literal["central", "backward", "backward-filtered", "file"]
+_PathLike = Union[str, "os.PathLike[str]"]
+
+__all__ = [
+    "Robot",
+    "Dynamics",
+    "IkSolution",
+    "Trajectory",
+    "Drives",
+    "Payload",
+    "lift",
+    "read_trj",
+    "simulate",
+    "dynamics",
+    "retime",
+    "sweep",
+    "sweep_grid",
+    "IkError",
+    "REPORT_Q0",
+    "REPORT_ORIENTATION",
+    "PARALLEL_THRESHOLD",
+    "__version__",
+    "BUILD_PROFILE",
+]
 
 __version__: str
-REPORT_Q0: tuple[float, float, float, float, float, float]
+REPORT_Q0: list[float]
 """The Annex's IK start guess t0 (rad); it leads to the report's joint branch."""
-REPORT_ORIENTATION: tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
+REPORT_ORIENTATION: list[list[float]]
 """The report's constant orientation Q_f of F7 (eq. 1), rows."""
 PARALLEL_THRESHOLD: int
 """Batches of at least this many states are split across cores."""
@@ -33,27 +55,29 @@ build the speed figures are of), "ci" for the test suite's quicker build."""
 class IkError(ValueError):
     """The IK cannot reach a pose (no convergence, or a solution outside a joint range)."""
 
+@final
 class Payload:
     """A rigid body fixed to the flange F7: mass (kg), com (3,) from O7 in F7 (m), inertia (3, 3) about the
     centre of mass in F7's axes (kg·m², symmetric PSD). ValueError names a bad argument."""
 
-    def __init__(self, mass: float, com: ArrayLike | None = None, inertia: ArrayLike | None = None) -> None: ...
+    def __new__(cls, mass: float, com: _ArrayLike | None = None, inertia: _ArrayLike | None = None) -> Payload: ...
     @property
     def mass(self) -> float: ...
     @property
-    def com(self) -> F64Array: ...
+    def com(self) -> _F64Array: ...
     @property
-    def inertia(self) -> F64Array: ...
+    def inertia(self) -> _F64Array: ...
 
+@final
 class Robot:
     """The FANUC M-16iB of the report with a payload at the flange F7."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         payload: float = 2.0,
-        payload_com: ArrayLike | None = None,
-        payload_inertia: ArrayLike | None = None,
-    ) -> None: ...
+        payload_com: _ArrayLike | None = None,
+        payload_inertia: _ArrayLike | None = None,
+    ) -> Robot: ...
     @staticmethod
     def from_urdf(
         path: str | os.PathLike[str],
@@ -65,13 +89,13 @@ class Robot:
         """Any six-joint serial arm from a URDF (chain base_link → tip_link); payload: point mass (kg) added at the tip."""
     @staticmethod
     def from_dh(
-        rows: ArrayLike,
+        rows: _ArrayLike,
         convention: str = "standard",
-        inertias: Sequence[tuple[float, ArrayLike, ArrayLike]] | None = None,
-        q_min: ArrayLike | None = None,
-        q_max: ArrayLike | None = None,
-        qd_max: ArrayLike | None = None,
-        gravity: ArrayLike | None = None,
+        inertias: Sequence[tuple[float, _ArrayLike, _ArrayLike]] | None = None,
+        q_min: _ArrayLike | None = None,
+        q_max: _ArrayLike | None = None,
+        qd_max: _ArrayLike | None = None,
+        gravity: _ArrayLike | None = None,
         payload: float = 0.0,
         strict: bool = False,
     ) -> Robot:
@@ -84,87 +108,90 @@ class Robot:
     @staticmethod
     def m16ib(
         payload: float = 2.0,
-        payload_com: ArrayLike | None = None,
-        payload_inertia: ArrayLike | None = None,
+        payload_com: _ArrayLike | None = None,
+        payload_inertia: _ArrayLike | None = None,
     ) -> Robot:
         """payload: mass (kg) ≥ 0; payload_com: (3,) from O7 in F7 (m); payload_inertia: (3, 3) about the CoM in F7 (kg·m²)."""
     @property
     def payload(self) -> float:
         """Payload mass (kg)."""
     @property
-    def payload_com(self) -> F64Array:
+    def payload_com(self) -> _F64Array:
         """(3,) payload centre of mass from O7, in F7 (m)."""
     @property
-    def payload_inertia(self) -> F64Array:
+    def payload_inertia(self) -> _F64Array:
         """(3, 3) payload inertia about its centre of mass, in F7 axes (kg·m²)."""
     @property
     def total_mass(self) -> float:
         """Robot plus payload (kg)."""
     def with_payload(self, payload: Payload) -> Robot:
         """The same robot carrying payload instead of its own."""
-    def with_armature(self, armature: ArrayLike) -> Robot:
+    def with_armature(self, armature: _ArrayLike) -> Robot:
         """The same robot with (6,) rotor inertias N²·J_m (kg·m²) on the joints, as Pinocchio's model.armature."""
     @property
     def armature(self) -> list[float]:
         """(6,) rotor inertias N²·J_m (kg·m²) in the model; zeros unless set by with_armature."""
     @property
-    def q_min(self) -> F64Array:
+    def q_min(self) -> _F64Array:
         """(6,) lower joint limits (rad)."""
     @property
-    def q_max(self) -> F64Array:
+    def q_max(self) -> _F64Array:
         """(6,) upper joint limits (rad)."""
     @property
-    def qd_max(self) -> F64Array:
+    def qd_max(self) -> _F64Array:
         """(6,) joint speed limits (rad/s)."""
     @property
-    def gravity(self) -> F64Array:
+    def gravity(self) -> _F64Array:
         """(3,) gravity in the base frame (m/s²)."""
     @property
-    def dh(self) -> F64Array:
+    def dh(self) -> _F64Array:
         """(6, 3) DH table: a (m), b (m), α (rad) per member."""
-    def q_mid(self) -> F64Array:
+    def q_mid(self) -> _F64Array:
         """(6,) mid-range of every joint (rad)."""
-    def fk(self, q: ArrayLike) -> F64Array:
+    def fk(self, q: _ArrayLike) -> _F64Array:
         """q (6,) or (N, 6) rad -> (4, 4) or (N, 4, 4) pose of F7 in the base frame (m)."""
-    def jacobian(self, q: ArrayLike) -> F64Array:
+    def jacobian(self, q: _ArrayLike) -> _F64Array:
         """q (6,) or (N, 6) rad -> (6, 6) or (N, 6, 6) geometric Jacobian of O7, rows ω then v (base frame)."""
     def ik(
         self,
-        pose: ArrayLike,
-        q0: ArrayLike,
+        pose: _ArrayLike,
+        q0: _ArrayLike,
         *,
-        orientation_task: Task = "full",
-        position_task: Task = "full",
+        orientation_task: _Task = "full",
+        position_task: _Task = "full",
         step: float = 1.0,
         null_space_gain: float = 4.0,
         max_iterations: int = 100,
         position_tolerance: float = 1e-12,
         orientation_tolerance: float = 1e-12,
-    ) -> F64Array:
+    ) -> _F64Array:
         """pose (4, 4), q0 (6,) rad -> (6,) rad. Raises IkError when the pose cannot be reached."""
-    def ik_all(self, pose: ArrayLike) -> list[IkSolution]:
+    def ik_all(self, pose: _ArrayLike) -> list[IkSolution]:
         """pose (4, 4) -> every closed-form solution (up to 8). Raises IkError when out of reach."""
-    def ik_nearest(self, pose: ArrayLike, q_ref: ArrayLike) -> IkSolution:
+    def ik_nearest(self, pose: _ArrayLike, q_ref: _ArrayLike) -> IkSolution:
         """pose (4, 4), q_ref (6,) rad -> the solution inside the limits nearest to q_ref."""
-    def ik_all_batch(self, poses: ArrayLike) -> tuple[F64Array, npt.NDArray[np.bool_]]:
+    def ik_all_batch(self, poses: _ArrayLike) -> tuple[_F64Array, npt.NDArray[np.bool_]]:
         """poses (N, 4, 4) -> q (N, 8, 6) rad (NaN for missing branches), valid (N, 8)."""
-    def rnea(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> F64Array:
+    def rnea(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _F64Array:
         """q, qd, qdd (6,) or (N, 6) in rad, rad/s, rad/s² -> τ (6,) or (N, 6) in N·m."""
-    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Dynamics:
+    def inverse_dynamics(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> Dynamics:
         """As rnea, with every member's state."""
-    def mass_matrix(self, q: ArrayLike) -> F64Array:
+    def mass_matrix(self, q: _ArrayLike) -> _F64Array:
         """q (6,) or (N, 6) rad -> M(θ) (6, 6) or (N, 6, 6) in kg·m² (joint side), exactly symmetric."""
-    def nonlinear_effects(self, q: ArrayLike, qd: ArrayLike) -> F64Array:
+    def nonlinear_effects(self, q: _ArrayLike, qd: _ArrayLike) -> _F64Array:
         """q, qd (6,) or (N, 6) in rad, rad/s -> h(θ, θ̇) = C θ̇ + g (6,) or (N, 6) in N·m (rnea at θ̈ = 0)."""
-    def gravity_torques(self, q: ArrayLike) -> F64Array:
+    def gravity_torques(self, q: _ArrayLike) -> _F64Array:
         """q (6,) or (N, 6) rad -> g(θ) (6,) or (N, 6) in N·m (rnea at θ̇ = θ̈ = 0)."""
-    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> F64Array:
+    def forward_dynamics(self, q: _ArrayLike, qd: _ArrayLike, tau: _ArrayLike) -> _F64Array:
         """q, qd, tau (6,) or (N, 6) in rad, rad/s, N·m -> θ̈ (6,) or (N, 6) in rad/s² (ABA; the inverse of rnea)."""
+    def forward_dynamics_cholesky(self, q: _ArrayLike, qd: _ArrayLike, tau: _ArrayLike) -> _F64Array:
+        """As forward_dynamics, the second way: M(θ)⁻¹ (τ − h(θ, θ̇)) by CRBA and an LTDL solve."""
 
+@final
 class IkSolution:
     """One closed-form IK solution."""
     @property
-    def q(self) -> F64Array:
+    def q(self) -> _F64Array:
         """(6,) joint angles (rad)."""
     @property
     def config(self) -> str:
@@ -175,54 +202,56 @@ class IkSolution:
     def singular(self) -> str | None:
         """"wrist", "shoulder", "elbow" or None."""
 
+@final
 class Dynamics:
     """Result of Robot.inverse_dynamics; member arrays are (7, 3) or (N, 7, 3) (six links, then the payload)."""
 
     @property
-    def tau(self) -> F64Array:
+    def tau(self) -> _F64Array:
         """(6,) or (N, 6) motor torques (N·m)."""
     @property
-    def omega(self) -> F64Array:
+    def omega(self) -> _F64Array:
         """ω_i (rad/s) in F_{i+1}."""
     @property
-    def omega_dot(self) -> F64Array:
+    def omega_dot(self) -> _F64Array:
         """ω̇_i (rad/s²) in F_{i+1}."""
     @property
-    def c(self) -> F64Array:
+    def c(self) -> _F64Array:
         """Centre of mass c_i from the base origin (m), in F_{i+1} axes."""
     @property
-    def c_dot(self) -> F64Array:
+    def c_dot(self) -> _F64Array:
         """ċ_i (m/s) in F_{i+1}."""
     @property
-    def c_ddot(self) -> F64Array:
+    def c_ddot(self) -> _F64Array:
         """c̈_i with gravity folded in (m/s²), in F_{i+1}."""
     @property
-    def f(self) -> F64Array:
+    def f(self) -> _F64Array:
         """Force F_i on member i from member i−1 (N), in F_i."""
     @property
-    def sigma(self) -> F64Array:
+    def sigma(self) -> _F64Array:
         """Moment σ_i about O_i on member i from member i−1 (N·m), in F_i."""
 
-Limit6 = ArrayLike | list[float | None]
+_Limit6 = _ArrayLike | list[float | None]
 
+@final
 class Drives:
     """Six drive trains, motor side, SI: gear_ratio N > 0, efficiency η in (0, 1], rotor_inertia_kgm2 J_m,
     viscous_nms_per_rad B, coulomb_nm T_c ≥ 0, and the motor limits rated_torque_nm, peak_torque_nm (N·m),
     max_speed_rpm (rpm), each entry > 0 or None (no limit). ValueError names the key and the joint."""
 
-    def __init__(
-        self,
-        gear_ratio: ArrayLike,
-        efficiency: ArrayLike | None = None,
-        rotor_inertia_kgm2: ArrayLike | None = None,
-        viscous_nms_per_rad: ArrayLike | None = None,
-        coulomb_nm: ArrayLike | None = None,
-        rated_torque_nm: Limit6 | None = None,
-        peak_torque_nm: Limit6 | None = None,
-        max_speed_rpm: Limit6 | None = None,
-    ) -> None: ...
+    def __new__(
+        cls,
+        gear_ratio: _ArrayLike,
+        efficiency: _ArrayLike | None = None,
+        rotor_inertia_kgm2: _ArrayLike | None = None,
+        viscous_nms_per_rad: _ArrayLike | None = None,
+        coulomb_nm: _ArrayLike | None = None,
+        rated_torque_nm: _Limit6 | None = None,
+        peak_torque_nm: _Limit6 | None = None,
+        max_speed_rpm: _Limit6 | None = None,
+    ) -> Drives: ...
     @staticmethod
-    def from_json(path: PathLike) -> Drives:
+    def from_json(path: _PathLike) -> Drives:
         """Reads a drives file (JSON). ValueError (FILE:LINE, key, joint) if malformed, OSError if unreadable."""
     @property
     def gear_ratio(self) -> list[float]: ...
@@ -244,21 +273,22 @@ class Drives:
     def armature(self) -> list[float]:
         """N²·J_m (kg·m²) per joint: Pinocchio's model.armature."""
 
+@final
 class Trajectory:
     """A sampled joint trajectory with its torques (read-only arrays). From
     read_trj: angles only (qd, qdd, tau and ik_iterations are None). From
     simulate: err is the tracking error q_ref − q."""
 
-    def __init__(
-        self,
-        q: ArrayLike,
+    def __new__(
+        cls,
+        q: _ArrayLike,
         dt: float,
-        qd: ArrayLike | None = None,
-        qdd: ArrayLike | None = None,
-        tau: ArrayLike | None = None,
+        qd: _ArrayLike | None = None,
+        qdd: _ArrayLike | None = None,
+        tau: _ArrayLike | None = None,
         *,
         robot: Robot | None = None,
-    ) -> None:
+    ) -> Trajectory:
         """q, qd, qdd, tau (N, 6) in rad, rad/s, rad/s², N·m at t_k = k·dt (s); robot default Robot.m16ib(2.0)."""
     @property
     def robot(self) -> Robot | None:
@@ -270,31 +300,31 @@ class Trajectory:
     def duration(self) -> float:
         """t_last − t_0 (s)."""
     @property
-    def t(self) -> F64Array:
+    def t(self) -> _F64Array:
         """(N,) time (s)."""
     @property
-    def q(self) -> F64Array:
+    def q(self) -> _F64Array:
         """(N, 6) joint angles (rad)."""
     @property
-    def qd(self) -> F64Array | None:
+    def qd(self) -> _F64Array | None:
         """(N, 6) joint rates (rad/s)."""
     @property
-    def qdd(self) -> F64Array | None:
+    def qdd(self) -> _F64Array | None:
         """(N, 6) joint accelerations (rad/s²)."""
     @property
-    def tau(self) -> F64Array | None:
+    def tau(self) -> _F64Array | None:
         """(N, 6) motor torques (N·m)."""
     @property
     def ik_iterations(self) -> npt.NDArray[np.uint64] | None:
         """(N,) IK iterations per sample."""
     @property
-    def err(self) -> F64Array | None:
+    def err(self) -> _F64Array | None:
         """(N, 6) tracking error q_ref − q (rad) of a simulation; None otherwise."""
     @property
-    def tau_motor(self) -> F64Array | None:
+    def tau_motor(self) -> _F64Array | None:
         """(N, 6) motor torques τ_m (N·m, motor side) with drives; None otherwise."""
     @property
-    def speed_motor(self) -> F64Array | None:
+    def speed_motor(self) -> _F64Array | None:
         """(N, 6) motor speeds ω_m = N·q̇ (rad/s) with drives; None otherwise."""
     @property
     def drives(self) -> Drives | None:
@@ -304,13 +334,13 @@ class Trajectory:
         """The report's .trj text."""
     def to_csv_string(self) -> str:
         """The lift.csv text (shortest round-trip decimals). ValueError without rates."""
-    def write_trj(self, path: PathLike) -> None:
+    def write_trj(self, path: _PathLike) -> None:
         """Writes the .trj file atomically. Raises OSError."""
-    def write_csv(self, path: PathLike) -> None:
+    def write_csv(self, path: _PathLike) -> None:
         """Writes lift.csv atomically (the CLI's bytes). Raises OSError; ValueError without rates."""
-    def write_mcap(self, path: PathLike) -> None:
+    def write_mcap(self, path: _PathLike) -> None:
         """Writes the Foxglove MCAP log atomically (the CLI's bytes). Raises OSError; ValueError without rates."""
-    def write_plots(self, dir: PathLike) -> list[str]:
+    def write_plots(self, dir: _PathLike) -> list[str]:
         """Writes the report's figures as PNG files into dir; returns their paths."""
     def summary(self, dwell: float = 0.0) -> str:
         """Per-joint peak torque, speed against its limit, and range margin; with drives the motor sizing
@@ -320,7 +350,7 @@ class Trajectory:
     def within_limits(self) -> bool:
         """True when no joint or motor limit is exceeded."""
 
-def read_trj(path: PathLike) -> Trajectory:
+def read_trj(path: _PathLike) -> Trajectory:
     """Reads a .trj file strictly: t (N,) s and q (N, 6) rad. ValueError (FILE:LINE) if malformed, OSError if unreadable."""
 
 def lift(
@@ -329,16 +359,16 @@ def lift(
     time: float | Literal["min"] = 10.0,
     dt: float = 0.04,
     *,
-    start: ArrayLike = (-0.2, 0.6, 0.38),
-    direction: ArrayLike = (0.0, 0.0, 1.0),
-    orientation: ArrayLike | None = None,
-    q0: ArrayLike | None = None,
-    rates: Rates = "exact",
+    start: _ArrayLike | None = None,
+    direction: _ArrayLike = (0.0, 0.0, 1.0),
+    orientation: _ArrayLike | None = None,
+    q0: _ArrayLike | None = None,
+    rates: _Rates = "exact",
     robot: Robot | None = None,
     drives: Drives | None = None,
-    limits: dict | PathLike | None = None,
-    orientation_task: Task = "full",
-    position_task: Task = "full",
+    limits: dict | _PathLike | None = None,
+    orientation_task: _Task = "full",
+    position_task: _Task = "full",
     step: float = 1.0,
     null_space_gain: float = 4.0,
     max_iterations: int = 100,
@@ -349,8 +379,8 @@ def lift(
 
 def simulate(
     traj: Trajectory,
-    kp: ArrayLike | None = None,
-    kd: ArrayLike | None = None,
+    kp: _ArrayLike | None = None,
+    kd: _ArrayLike | None = None,
     open_loop: bool = False,
     substeps: int = 10,
     drives: Drives | None = None,
@@ -359,9 +389,9 @@ def simulate(
     10 Hz), ABA + RK4 with substeps steps per sample; returns the simulated run with err (N, 6) = q_ref − q (rad)."""
 
 def dynamics(
-    traj_or_path: Trajectory | PathLike,
+    traj_or_path: Trajectory | _PathLike,
     robot: Robot | None = None,
-    rates: SampleRates = "central",
+    rates: _SampleRates = "central",
     drives: Drives | None = None,
 ) -> Trajectory:
     """The torques (N·m) of a Trajectory or a .trj/.csv file, rates from the samples (or 'file': the input's own).
@@ -369,7 +399,7 @@ def dynamics(
 
 def retime(
     traj: Trajectory,
-    limits: dict | PathLike | None = None,
+    limits: dict | _PathLike | None = None,
     drives: Drives | None = None,
     grid: int | None = None,
     dt: float | None = None,
@@ -379,30 +409,30 @@ def retime(
     under the speed, acceleration and torque limits (limits: a dict of the limits file's keys or a path) and the
     motors' speed and peak torque; sampled uniformly at dt (default traj.dt) or less. ValueError names what fails."""
 
-Spec = str | float | Sequence[float] | F64Array
+_Spec = str | float | Sequence[float] | _F64Array
 
 def sweep(
-    mass: Spec,
-    height: Spec,
-    time: Spec | Literal["min"],
+    mass: _Spec,
+    height: _Spec,
+    time: _Spec | Literal["min"],
     *,
     dt: float | None = None,
-    start: ArrayLike | None = None,
-    direction: ArrayLike | None = None,
-    orientation: ArrayLike | None = None,
-    q0: ArrayLike | None = None,
-    rates: Rates | None = None,
+    start: _ArrayLike | None = None,
+    direction: _ArrayLike | None = None,
+    orientation: _ArrayLike | None = None,
+    q0: _ArrayLike | None = None,
+    rates: _Rates | None = None,
     robot: Robot | None = None,
     drives: Drives | None = None,
-    limits: dict | PathLike | None = None,
+    limits: dict | _PathLike | None = None,
     dwell: float = 0.0,
     jobs: int | None = None,
     rows: tuple[int, int] | None = None,
-    **options: float | int | Task,
+    **options: float | int | _Task,
 ) -> dict:
     """`lift` at every point of mass × height × time (time fastest), as `m16ib sweep`, with the GIL released:
     a dict of the CSV's columns (float arrays, `feasible` bool, `binding` and `reason` lists of str). The
     package's `m16ib.sweep` returns them as a `SweepResult` of numpy arrays."""
 
-def sweep_grid(mass: Spec, height: Spec, time: Spec | Literal["min"]) -> tuple[F64Array, F64Array, F64Array | str]:
+def sweep_grid(mass: _Spec, height: _Spec, time: _Spec | Literal["min"]) -> tuple[_F64Array, _F64Array, _F64Array | str]:
     """The grid's axes as `sweep` reads them (`time` the string "min" for the shortest duration)."""

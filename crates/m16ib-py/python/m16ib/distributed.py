@@ -13,13 +13,16 @@ extra: ``pip install "./crates/m16ib-py[dask]"``) and the m16ib wheel on every w
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import _m16ib
 from ._envelope import SweepResult, sweep_grid
 from ._envelope import sweep as _local_sweep
+
+if TYPE_CHECKING:  # dask.distributed is optional: the `dask` extra
+    from distributed import Client as _Client
 
 
 def _opened(options: dict) -> dict:
@@ -39,7 +42,7 @@ def _chunk(mass, height, time, start: int, stop: int, options: dict) -> dict:
     return dict(_local_sweep(mass, height, time, rows=(start, stop), **_opened(options)))
 
 
-def sweep(client: Any, mass, height, time, chunks: int | None = None, **lift_options) -> SweepResult:
+def sweep(client: _Client, mass, height, time, chunks: int | None = None, **lift_options) -> SweepResult:
     """:func:`m16ib.sweep` on the Dask cluster of ``client`` (a ``dask.distributed.Client``).
 
     Args:
