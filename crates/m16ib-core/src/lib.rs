@@ -124,10 +124,10 @@ pub use timing::trajectory::Trajectory;
 #[doc(hidden)]
 pub mod kernels {
     pub use crate::dynamics::rnea_fast::{rnea_generic, Lanes, Real};
-    pub use crate::model::bodies::ChainBodies;
+    pub use crate::model::bodies::Bodies;
 
     /// The robot's bodies as the fast recursions use them.
-    pub fn bodies(robot: &crate::Robot) -> &ChainBodies {
+    pub fn bodies(robot: &crate::Robot) -> &Bodies {
         robot.bodies()
     }
 }

@@ -94,7 +94,7 @@ fn describe(robot: &Robot, from: &str) -> String {
                 );
             }
         }
-        Kinematics::Chain { base, placements } => {
+        Kinematics::Placements { base, placements } => {
             let _ = writeln!(s, "chain: F_1 = B, F_(i+1) = F_i Rz(θ_i) M_i");
             let _ = writeln!(s, "  B    {}", xyz_rpy(base));
             for (i, m) in placements.iter().enumerate() {

@@ -39,7 +39,7 @@
 //! products); I^A_i is formed on the way in, as I_i plus what body i+1
 //! passes on, and the z components of c_i, which vanish, are not multiplied.
 //! The passes are unrolled over the six transforms, each built once per
-//! call; for the built-in M-16iB's structure ([`TRANSFORMS`]: twists
+//! call; for the built-in M-16iB's structure (`presets::m16ib::TRANSFORMS`: twists
 //! 0, ±90° as signed permutations, the zeros of r) they are compiled for it
 //! (`spatial::XformK`), and I^a_i's row and column S_i, which vanish
 //! (I^a_i S_i = U_i − U_i D_i⁻¹ D_i = 0 when a_i = 0), are neither formed nor turned.
@@ -54,7 +54,7 @@ use crate::math::consts::NJ;
 use crate::math::trig;
 use crate::model::presets::m16ib::TRANSFORMS;
 use crate::model::robot::Robot;
-use crate::model::spatial::{Articulated, Chain, Rigid, Sv, Xform, XformK};
+use crate::model::spatial::{Articulated, Rigid, SpatialBodies, Sv, Xform, XformK};
 use crate::model::structure::{pack, Code};
 
 /// θ̈ (rad/s²) for the motor torques τ (N·m) at θ, θ̇: the inverse of [`Robot::rnea`].
@@ -155,7 +155,7 @@ impl<const K: Code> Up for XformK<K> {
 /// The three passes of Table 7.1, with the transforms compiled for the
 /// built-in M-16iB's structure ([`TRANSFORMS`]) when the chain has it.
 #[inline(always)]
-fn aba(chain: &Chain, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Vector6<f64> {
+fn aba(chain: &SpatialBodies, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Vector6<f64> {
     const S: [Code; NJ] = TRANSFORMS;
     let (sin, cos) = trig::sin_cos6(&(*q).into());
     let sc = |i: usize| (sin[i], cos[i]);
@@ -258,7 +258,7 @@ fn accel<X: Up>(x: &X, a: &Sv, c: Option<&Sv>, j: &Joint) -> (Sv, f64) {
 /// Body 1 moves against the fixed base: v_1 = S_1 θ̇_1, c_1 = 0.
 #[inline(always)]
 fn passes<X1: Up, X2: Up, X3: Up, X4: Up, X5: Up, X6: Up>(
-    chain: &Chain,
+    chain: &SpatialBodies,
     x: &(X1, X2, X3, X4, X5, X6),
     qd: &Vector6<f64>,
     tau: &Vector6<f64>,
@@ -306,7 +306,7 @@ mod tests {
     /// The forward dynamics as it was before the passes were unrolled and
     /// specialised (the three passes of Table 7.1 in loops, the transforms
     /// decided at run time): the reference the fast code is checked against.
-    fn reference(chain: &Chain, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Vector6<f64> {
+    fn reference(chain: &SpatialBodies, q: &Vector6<f64>, qd: &Vector6<f64>, tau: &Vector6<f64>) -> Vector6<f64> {
         let (sin, cos) = trig::sin_cos6(&(*q).into());
         let x_up = |i: usize| chain.xup(i, (sin[i], cos[i])); // ^iX_λ(i), packed when needed
 

@@ -29,7 +29,7 @@
 //! mirror, so M equals Mᵀ bit for bit.
 //!
 //! For the structure of the built-in M-16iB (the twists and the zeros of
-//! p = (a, 0, b) of its placements M_1 … M_5, [`TRANSFORMS`]) the
+//! p = (a, 0, b) of its placements M_1 … M_5, `presets::m16ib::TRANSFORMS`) the
 //! recursion is unrolled and compiled for it: each ^jX*_{j+1} is a planar
 //! rotation, a signed permutation and a cross product with the non-zero
 //! components of p only; each composite inertia is its 10 numbers (m, h,
@@ -45,7 +45,7 @@ use crate::math::consts::NJ;
 use crate::math::trig;
 use crate::model::presets::m16ib::TRANSFORMS;
 use crate::model::robot::Robot;
-use crate::model::spatial::{Chain, Rigid};
+use crate::model::spatial::{Rigid, SpatialBodies};
 use crate::model::structure::{pack, Code};
 
 /// M(θ): the joint-space inertia matrix (kg·m²), payload included, exactly symmetric.
@@ -62,7 +62,7 @@ pub fn mass_matrix(robot: &Robot, q: &Vector6<f64>) -> Matrix6<f64> {
 
 /// The code compiled for the M-16iB's structure when the chain has it, else the general code.
 #[inline(always)]
-fn dispatch(chain: &Chain, q: &Vector6<f64>) -> Matrix6<f64> {
+fn dispatch(chain: &SpatialBodies, q: &Vector6<f64>) -> Matrix6<f64> {
     // M_1 … M_5 (the base's placement does not enter M).
     const S: [Code; 5] = [TRANSFORMS[1], TRANSFORMS[2], TRANSFORMS[3], TRANSFORMS[4], TRANSFORMS[5]];
     let mut m = if chain.structure >> 5 == const { pack(S, 5) } {
@@ -115,7 +115,7 @@ unsafe fn rows_avx2(robot: &Robot, q: &[f64], m_out: &mut [f64]) {
 
 /// Table 6.2.
 #[inline(always)]
-fn crba(chain: &Chain, q: &Vector6<f64>) -> Matrix6<f64> {
+fn crba(chain: &SpatialBodies, q: &Vector6<f64>) -> Matrix6<f64> {
     let (sin, cos) = trig::sin_cos6(&(*q).into());
     let x_up = |i: usize| chain.xup(i, (sin[i], cos[i])); // ^iX_λ(i), packed when needed
     let mut i_c = chain.inertia; // I^c_i = I_i
@@ -252,7 +252,7 @@ fn rigid_up<const C: u32>((s, c): (f64, f64), p: &[f64; 3], b: &Ten) -> Ten {
 /// Table 6.2 unrolled for placements M_1 … M_5 of codes `C1` … `C5`.
 #[inline(always)]
 fn unrolled<const C1: u32, const C2: u32, const C3: u32, const C4: u32, const C5: u32>(
-    chain: &Chain,
+    chain: &SpatialBodies,
     q: &Vector6<f64>,
 ) -> Matrix6<f64> {
     let (sin, cos) = trig::sin_cos6(&(*q).into());

@@ -30,7 +30,7 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
 use crate::math::consts::NJ;
 use crate::math::trig;
-use crate::model::bodies::{Body, ChainBodies};
+use crate::model::bodies::{Bodies, Body};
 use crate::model::presets::m16ib::{BODY6, STRUCTURE};
 use crate::model::structure::{i_mask, m_rho_mask, pack, permute, r_mask, twist_of, Code, Twist, ANY};
 
@@ -363,7 +363,7 @@ fn i_o_mul<const C: Code, T: Real>(b: &Body, v: V3<T>) -> V3<T> {
 /// [`BODY6`] (its twist, and the zeros of p; any payload); any other chain
 /// runs the general code.
 #[inline(always)]
-pub fn is_specialised(c: &ChainBodies) -> bool {
+pub fn is_specialised(c: &Bodies) -> bool {
     let six = c.bodies[5].code;
     c.structure == const { pack(STRUCTURE, 11) } && twist_of(six) == twist_of(BODY6) && six & !BODY6 & !3 == 0
 }
@@ -374,7 +374,7 @@ pub fn is_specialised(c: &ChainBodies) -> bool {
 /// them, with fused multiply–adds; [`crate::dynamics::batch`] decides the same way, so
 /// that the two agree bit for bit on any one machine.
 #[inline]
-pub fn rnea(c: &ChainBodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
+pub fn rnea(c: &Bodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
     let arr = |v: &Vector6<f64>| -> [f64; NJ] { std::array::from_fn(|i| v[i]) };
     #[cfg(target_arch = "x86_64")]
     let tau = if fused() {
@@ -390,7 +390,7 @@ pub fn rnea(c: &ChainBodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<
 
 /// τ + diag(armature) θ̈: the rotor inertias' share, N²·J_m·θ̈ per joint.
 #[inline(always)]
-fn plus_armature(c: &ChainBodies, mut tau: Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
+fn plus_armature(c: &Bodies, mut tau: Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
     let a = &c.spatial.armature;
     if *a != [0.0; NJ] {
         for i in 0..NJ {
@@ -419,7 +419,7 @@ pub fn fused() -> bool {
 /// The processor must have AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn rnea_fma(c: &ChainBodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
+unsafe fn rnea_fma(c: &Bodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &Vector6<f64>) -> Vector6<f64> {
     // The arguments read and the result written in place: no copies around the call.
     let one = |x: &Vector6<f64>| -> [Lanes<1, true>; NJ] { std::array::from_fn(|i| Lanes([x[i]])) };
     let tau = rnea_generic(c, &one(q), &one(qd), &one(qdd));
@@ -428,7 +428,7 @@ unsafe fn rnea_fma(c: &ChainBodies, q: &Vector6<f64>, qd: &Vector6<f64>, qdd: &V
 
 /// τ for one state (`T = f64`) or several side by side (`T = Lanes<N>`).
 #[inline(always)]
-pub fn rnea_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
+pub fn rnea_generic<T: Real>(c: &Bodies, q: &[T; NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
     rnea_sc::<false, T>(c, &sin_cos(q), qd, qdd)
 }
 
@@ -436,7 +436,7 @@ pub fn rnea_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], qd: &[T; NJ], qdd: &[
 /// ([`crate::jobs::retime`]): (q, 0, 0) and (q, 0, q′) at rest, then (q, q′, q″);
 /// the three recursions share the sines and cosines of q.
 #[inline(always)]
-pub fn rnea_coefficients_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], d1: &[T; NJ], d2: &[T; NJ]) -> [[T; NJ]; 3] {
+pub fn rnea_coefficients_generic<T: Real>(c: &Bodies, q: &[T; NJ], d1: &[T; NJ], d2: &[T; NJ]) -> [[T; NJ]; 3] {
     let sc = sin_cos(q);
     let zero = zeros();
     [
@@ -450,7 +450,7 @@ pub fn rnea_coefficients_generic<T: Real>(c: &ChainBodies, q: &[T; NJ], d1: &[T;
 /// with `AT_REST` for states at rest (θ̇ = 0, `qd` unread): the terms in ω left
 /// out, which then vanish (the same values, up to the sign of a zero).
 #[inline(always)]
-fn rnea_sc<const AT_REST: bool, T: Real>(c: &ChainBodies, sc: &[(T, T); NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
+fn rnea_sc<const AT_REST: bool, T: Real>(c: &Bodies, sc: &[(T, T); NJ], qd: &[T; NJ], qdd: &[T; NJ]) -> [T; NJ] {
     const S: [Code; 5] = STRUCTURE;
     if is_specialised(c) {
         // The M-16iB's links 1–5, link 6 with any payload.
@@ -478,7 +478,7 @@ fn rnea_with<
     const AT_REST: bool,
     T: Real,
 >(
-    c: &ChainBodies,
+    c: &Bodies,
     sc: &[(T, T); NJ],
     qd: &[T; NJ],
     qdd: &[T; NJ],

@@ -5,7 +5,7 @@
 //! L = P · O · R(u, q): the joint's `<origin>` O (xyz, then rpy as
 //! Rz(yaw) Ry(pitch) Rx(roll)) and a rotation by the joint position q about
 //! its unit `<axis>` u. The reader brings the chain to the form of
-//! [`crate::Kinematics::Chain`], F_{i+1} = F_i Rz(θ_i) M_i, by turning each joint
+//! [`crate::Kinematics::Placements`], F_{i+1} = F_i Rz(θ_i) M_i, by turning each joint
 //! frame with a constant rotation A_i that takes z onto u_i (the identity
 //! when u_i = z): with P̂_i the placement of joint i's frame in link i−1
 //! (the origins of any fixed joints between them folded in) and T_tip that of

@@ -1,7 +1,7 @@
 //! Forward kinematics (the report's DK, Annex `mgd.m`): the frames
 //! F_1 … F_7 in the base frame, F_{i+1} = F_i · T_i with F_1 the base.
 //! F_7 is the flange (the tool transform is the identity). A general chain
-//! ([`Kinematics::Chain`]) starts at its placement F_1 = B and composes
+//! ([`Kinematics::Placements`]) starts at its placement F_1 = B and composes
 //! T_i = Rz(θ_i) M_i; F_7 is its tip link's frame.
 
 use nalgebra::{Matrix3, Vector3, Vector6};
@@ -21,7 +21,7 @@ pub fn frames(robot: &Robot, q: &Vector6<f64>) -> [Pose; NJ + 1] {
     let (sin, cos) = sin_cos6(&[q[0], q[1], q[2], q[3], q[4], q[5]]);
     let dh = match &robot.kin {
         Kinematics::Dh(dh) => dh,
-        Kinematics::Chain { base, placements } => return chain_frames(base, placements, &sin, &cos),
+        Kinematics::Placements { base, placements } => return chain_frames(base, placements, &sin, &cos),
     };
     let mut r = Matrix3::identity();
     let mut o = Vector3::zeros();

@@ -20,7 +20,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::math::consts::{NJ, NM};
 use crate::model::chain::Kinematics;
 use crate::model::inertia::{parallel_axis, Inertial};
-use crate::model::spatial::Chain;
+use crate::model::spatial::SpatialBodies;
 use crate::model::structure::{self, placements_of, Code, Twist};
 
 /// The constants of one body, in the frame F_{i+1} it carries.
@@ -42,21 +42,21 @@ pub struct Body {
 
 /// The six bodies and the base acceleration of a robot (see the module doc).
 #[derive(Clone, Debug, PartialEq)]
-pub struct ChainBodies {
+pub struct Bodies {
     /// Bodies 1 … 6 (the payload folded into body 6).
     pub bodies: [Body; NJ],
     /// a_1 = c̈_0 = −g in F_1 (m/s²).
     pub a_base: [f64; 3],
-    /// The codes of bodies 1–5, [`structure::pack`]ed (11 bits each).
+    /// The codes of bodies 1–5, packed 11 bits each (`structure::pack`).
     pub structure: u64,
     /// The same bodies as spatial inertias in the joint frames F_i·Rz(θ_i), for
     /// the mass matrix and the forward dynamics ([`crate::dynamics::crba`], [`crate::dynamics::aba`]).
-    pub(crate) spatial: Chain,
+    pub(crate) spatial: SpatialBodies,
 }
 
-impl ChainBodies {
+impl Bodies {
     /// The bodies of a chain with members 1 … 7 (member 7, the payload, at O_7 in F_7) under gravity `gravity` (base frame).
-    pub fn new(kin: &Kinematics, members: &[Inertial; NM], gravity: &Vector3<f64>) -> ChainBodies {
+    pub fn new(kin: &Kinematics, members: &[Inertial; NM], gravity: &Vector3<f64>) -> Bodies {
         let placements = placements_of(kin);
         let bodies: [Body; NJ] = std::array::from_fn(|i| {
             let (twist, p) = placements[i + 1];
@@ -87,7 +87,7 @@ impl ChainBodies {
         let codes = bodies.map(|b| b.code);
         let (base_twist, base_p) = placements[0];
         let base_code = structure::code(base_twist.bits(), base_p.into(), [0.0; 3], [0.0; 3]);
-        let spatial = Chain::new(
+        let spatial = SpatialBodies::new(
             &placements,
             [base_code, codes[0], codes[1], codes[2], codes[3], codes[4]],
             &bodies.map(|b| b.mass),
@@ -96,6 +96,6 @@ impl ChainBodies {
             gravity,
         );
         let structure = structure::pack([codes[0], codes[1], codes[2], codes[3], codes[4]], 11);
-        ChainBodies { bodies, a_base: a_base.into(), structure, spatial }
+        Bodies { bodies, a_base: a_base.into(), structure, spatial }
     }
 }

@@ -25,8 +25,8 @@ use crate::model::dh::DhRow;
 pub enum Kinematics {
     /// The report's DH rows: B = 1, M_i = Tz(b_i) Tx(a_i) Rx(α_i).
     Dh([DhRow; NJ]),
-    /// Any serial chain of six revolute joints.
-    Chain {
+    /// Any serial chain of six revolute joints, as its placements (a URDF's).
+    Placements {
         /// B: F_1 in the base frame.
         base: Pose,
         /// M_1 … M_6: F_{i+1} in the frame F_i · Rz(θ_i).
@@ -39,7 +39,7 @@ impl Kinematics {
     pub fn base(&self) -> Pose {
         match self {
             Kinematics::Dh(_) => Pose::identity(),
-            Kinematics::Chain { base, .. } => *base,
+            Kinematics::Placements { base, .. } => *base,
         }
     }
 
@@ -47,7 +47,7 @@ impl Kinematics {
     pub fn placement(&self, i: usize) -> Pose {
         match self {
             Kinematics::Dh(dh) => dh[i].placement(),
-            Kinematics::Chain { placements, .. } => placements[i],
+            Kinematics::Placements { placements, .. } => placements[i],
         }
     }
 
@@ -57,7 +57,7 @@ impl Kinematics {
     pub fn transform(&self, i: usize, theta: f64) -> (Matrix3<f64>, Vector3<f64>) {
         match self {
             Kinematics::Dh(dh) => dh[i].transform(theta),
-            Kinematics::Chain { placements, .. } => {
+            Kinematics::Placements { placements, .. } => {
                 let (s, c) = theta.sin_cos();
                 let rz = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
                 let m = &placements[i];

@@ -7,7 +7,7 @@
 //!   (and its fast paths); otherwise F_{i+1} = F_i Rz(q_i) · Rz(offset_i) M_i.
 //! - **modified** (Craig's): ^{i−1}T_i = Rx(α_{i−1}) · Tx(a_{i−1}) · Rz(θ_i) ·
 //!   Tz(d_i), the row i holding α_{i−1}, a_{i−1}; link i carries frame {i}
-//!   on its own joint's axis. In the chain form of [`Kinematics::Chain`](crate::model::chain::Kinematics::Chain),
+//!   on its own joint's axis. In the chain form of [`Kinematics::Placements`](crate::model::chain::Kinematics::Placements),
 //!   F_i = {i−1} Rx(α_{i−1}) Tx(a_{i−1}) (joint i's axis as z, fixed to link
 //!   i−1): B = Rx(α_0) Tx(a_0), M_i = Rz(offset_i) Tz(d_i) Rx(α_i) Tx(a_i)
 //!   (i < 6), M_6 = Rz(offset_6) Tz(d_6); the flange F_7 is {6}.

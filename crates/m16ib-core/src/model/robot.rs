@@ -9,7 +9,7 @@ use nalgebra::{Vector3, Vector6};
 use crate::math::consts::{NJ, NM};
 use crate::math::error::{Error, Result};
 use crate::math::pose::{is_proper, Pose};
-use crate::model::bodies::ChainBodies;
+use crate::model::bodies::Bodies;
 use crate::model::chain::Kinematics;
 use crate::model::dh::DhRow;
 use crate::model::inertia::{physical_violations, InertiaViolation, Inertial, Payload};
@@ -35,7 +35,7 @@ pub struct Robot {
     /// Links whose body has no inertial data (see [`Robot::check_dynamics`]).
     pub(crate) lacking_inertia: Vec<String>,
     /// The bodies as the fast recursions use them, derived from the above.
-    pub(crate) bodies: ChainBodies,
+    pub(crate) bodies: Bodies,
     /// The geometry of the closed-form IK, for an arm of that family.
     pub(crate) opw: std::result::Result<OpwGeometry, OpwMismatch>,
 }
@@ -90,7 +90,7 @@ impl Robot {
         members: [Inertial; NM],
         gravity: Vector3<f64>,
     ) -> Robot {
-        let bodies = ChainBodies::new(&kin, &members, &gravity);
+        let bodies = Bodies::new(&kin, &members, &gravity);
         let opw = OpwGeometry::derive(&kin);
         Robot {
             kin,
@@ -161,7 +161,7 @@ impl Robot {
         Ok(Robot::assemble(Kinematics::Dh(dh), limits, members, gravity))
     }
 
-    /// Any serial arm of six revolute joints in the form of [`Kinematics::Chain`]:
+    /// Any serial arm of six revolute joints in the form of [`Kinematics::Placements`]:
     /// F_1 at `base` in the base frame, F_{i+1} = F_i Rz(θ_i) M_i with M_i =
     /// `placements[i]`; links 1…6 with ρ_i and I_i in F_{i+1}; the payload in
     /// F_7. The checks of [`Robot::from_dh`], and every placement must be
@@ -187,7 +187,7 @@ impl Robot {
         Self::validate(&limits, &links, &payload, &gravity)?;
         let mut members = [payload.inertial(); NM];
         members[..NJ].copy_from_slice(&links);
-        Ok(Robot::assemble(Kinematics::Chain { base, placements }, limits, members, gravity))
+        Ok(Robot::assemble(Kinematics::Placements { base, placements }, limits, members, gravity))
     }
 
     /// The same robot under other names (a preset's, or a URDF's).
@@ -277,7 +277,7 @@ impl Robot {
     pub fn dh(&self) -> Option<&[DhRow; NJ]> {
         match &self.kin {
             Kinematics::Dh(dh) => Some(dh),
-            Kinematics::Chain { .. } => None,
+            Kinematics::Placements { .. } => None,
         }
     }
 
@@ -357,7 +357,7 @@ impl Robot {
     }
 
     /// The bodies as the fast recursions use them ([`crate::model::bodies`]).
-    pub(crate) fn bodies(&self) -> &ChainBodies {
+    pub(crate) fn bodies(&self) -> &Bodies {
         &self.bodies
     }
 

@@ -16,7 +16,7 @@
 //!   (§2.13), I = [Ī_O, h×; h×ᵀ, m 1], and a general (articulated) inertia
 //!   [A, B; Bᵀ, C] with A, C symmetric; both move to the parent as Xᵀ I X.
 //!
-//! The body frames are those of [`Chain`]: body i's is F_i·Rz(θ_i), so that
+//! The body frames are those of [`SpatialBodies`]: body i's is F_i·Rz(θ_i), so that
 //! joint i's motion subspace is S_i = [0, 0, 1, 0, 0, 0] and every product
 //! with S_i is the selection of one row or column. No allocation.
 
@@ -459,7 +459,7 @@ impl Articulated {
 /// Member i's data (in F_{i+1} = G_i·M_i) is turned into G_i once, and the
 /// payload (member 7, at O_7 with F_7's axes) is folded into body 6.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Chain {
+pub(crate) struct SpatialBodies {
     /// R_i of M_i (F_{i+1} in G_i), i = 0…6 (M_0 = B).
     turn: [Twist; NJ + 1],
     /// p_i of M_i: from O_i to O_{i+1} in G_i (for i = 0, from the base origin to O_1).
@@ -478,13 +478,13 @@ pub(crate) struct Chain {
     pub armature: [f64; NJ],
 }
 
-impl Chain {
+impl SpatialBodies {
     /// The constants of a chain with placements M_0 … M_6 ([`structure::placements_of`])
     /// whose codes are `codes` (M_0's, then bodies 1–5's), body i + 1 of mass
     /// `mass[i]`, first moment `m_rho[i]` and inertia `i_o[i]` about its joint
     /// origin O_{i+1}, in the frame F_{i+2} it carries (the payload folded into
     /// body 6), under `gravity` (base frame); built once with the robot
-    /// ([`crate::model::bodies::ChainBodies`]).
+    /// ([`crate::model::bodies::Bodies`]).
     pub fn new(
         placements: &[(Twist, Vector3<f64>); NJ + 1],
         codes: [Code; NJ],
@@ -492,14 +492,14 @@ impl Chain {
         m_rho: &[Vector3<f64>; NJ],
         i_o: &[Matrix3<f64>; NJ],
         gravity: &Vector3<f64>,
-    ) -> Chain {
+    ) -> SpatialBodies {
         let turn = placements.map(|(t, _)| t);
         // Body i + 1 is given about O_{i+1} in F_{i+2} = G_{i+1}·M_{i+1}: it turns into G_{i+1} by R_{i+1}.
         let inertia = std::array::from_fn(|i| {
             let r = &turn[i + 1];
             Rigid { m: mass[i], h: r.mul(&m_rho[i]), i_o: twist_symmetric(r, &i_o[i]) }
         });
-        Chain {
+        SpatialBodies {
             turn,
             pos: placements.map(|(_, p)| p),
             inertia,
@@ -525,7 +525,7 @@ impl Chain {
     }
 
     /// ^iX_λ(i) as an [`XformK`] of the placement code `K`, which must be that of
-    /// M_{i−1} ([`Chain::structure`]).
+    /// M_{i−1} ([`SpatialBodies::structure`]).
     #[inline(always)]
     pub fn xup_k<const K: Code>(&self, i: usize, (s, c): (f64, f64)) -> XformK<K> {
         XformK { s, c, r: self.pos[i] }

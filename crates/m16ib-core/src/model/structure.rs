@@ -2,7 +2,7 @@
 //! are the signed permutations of the DH twists 0 and ±90°, and which
 //! components of the placements, first moments and inertias are exactly
 //! zero. It is derived from the model once, when a [`Robot`](crate::Robot)
-//! is built ([`crate::model::bodies::ChainBodies`]); the recursions compiled
+//! is built ([`crate::model::bodies::Bodies`]); the recursions compiled
 //! for a known structure (the fast RNEA, the mass matrix, the forward
 //! dynamics) take it as a compile-time constant and leave out the products
 //! with those zeros. A built-in robot states its structure once
@@ -128,7 +128,7 @@ pub enum Twist {
     MinusHalfPi,
     /// Rx(α) for any other α, as (sin α, cos α).
     X((f64, f64)),
-    /// Any rotation (a general chain's placement, [`Kinematics::Chain`]).
+    /// Any rotation (a general chain's placement, [`Kinematics::Placements`]).
     Matrix(Matrix3<f64>),
 }
 
@@ -199,7 +199,7 @@ pub fn placements_of(kin: &Kinematics) -> [(Twist, Vector3<f64>); NJ + 1] {
                 (Twist::of_dh(row.alpha, row.twist_sin_cos()), Vector3::new(row.a, 0.0, row.b))
             }
         }),
-        Kinematics::Chain { base, placements } => std::array::from_fn(|i| {
+        Kinematics::Placements { base, placements } => std::array::from_fn(|i| {
             let m = if i == 0 { base } else { &placements[i - 1] };
             (Twist::Matrix(*m.rotation.matrix()), m.translation.vector)
         }),

@@ -81,7 +81,7 @@ pub fn report_orientation() -> Matrix3<f64> {
 /// recursions are compiled for (the RNEA, [`crate::dynamics::rnea_fast`], all of
 /// it; the mass matrix and the forward dynamics, [`crate::dynamics::crba`] and
 /// [`crate::dynamics::aba`], the placements' part): derived at compile time from
-/// [`DH`] and [`LINKS`], as [`crate::model::bodies::ChainBodies`] derives it from
+/// [`DH`] and [`LINKS`], as [`crate::model::bodies::Bodies`] derives it from
 /// the built robot. Twists −90°, 0, 90°, −90°, 90°; p = (a, 0, b); with I_i
 /// diagonal, I_O's off-diagonal products are −m ρ_j ρ_k.
 pub(crate) const STRUCTURE: [Code; 5] = {
