@@ -1,7 +1,14 @@
 //! Running a per-state kernel over a batch of N states, in parallel (rayon)
 //! for large N. The callers release the GIL around it.
 
+use m16ib_core::Robot;
+use nalgebra::Vector6;
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
 use rayon::prelude::*;
+
+use crate::arrays::{fast6, new_array, same_shape, value_error, zeros, States};
+use crate::robot::{bad_row_error, finite6, internal, PyRobot};
 
 /// Batches with at least this many states are split across the rayon pool:
 /// the core's threshold, one number for every batch call.
@@ -127,6 +134,87 @@ pub fn first_non_finite(x: &[f64], width: usize) -> Option<usize> {
 
 /// Row k of a row-major (N, 6) slice, as a joint vector.
 #[inline]
-pub fn row(x: &[f64], k: usize) -> nalgebra::Vector6<f64> {
-    nalgebra::Vector6::from_column_slice(&x[6 * k..6 * k + 6])
+pub fn row(x: &[f64], k: usize) -> Vector6<f64> {
+    Vector6::from_column_slice(&x[6 * k..6 * k + 6])
+}
+
+/// A core batch function on the row-major rows of K inputs, into the output rows
+/// (one thread: [`PyRobot::map_states`] splits the work).
+type Batch<const K: usize> = fn(&Robot, [&[f64]; K], &mut [f64]) -> m16ib_core::Result<()>;
+
+impl PyRobot {
+    /// Runs a function of K joint arrays of one shape, (6,) or (N, 6), named
+    /// `args[i].0`: `single` on one state; on a batch (the GIL released,
+    /// [`checked_chunks`]) `batch` on each chunk's rows, or `single` row by
+    /// row when there is none. Each state's result has `out_shape` (W values),
+    /// with N in front for a batch. Every input row is checked for NaN and
+    /// infinity (the lowest bad row, named after its argument), and every
+    /// result for finiteness (a `ValueError` naming `out_name`).
+    pub(crate) fn map_states<'py, const K: usize, const W: usize>(
+        &self,
+        py: Python<'py>,
+        args: [(&'static str, &Bound<'py, PyAny>); K],
+        out_name: &'static str,
+        out_shape: &[usize],
+        single: impl Fn(&Robot, &[Vector6<f64>; K]) -> [f64; W] + Sync,
+        batch: Option<Batch<K>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let robot = &self.robot;
+        let one = |v: [Vector6<f64>; K]| -> PyResult<Bound<'py, PyAny>> {
+            let mut x = [Vector6::zeros(); K];
+            for (i, (name, _)) in args.iter().enumerate() {
+                x[i] = finite6(name, v[i])?;
+            }
+            let r = single(robot, &x);
+            if !r.iter().all(|x| x.is_finite()) {
+                let why =
+                    if K == 1 { format!("{} is too large", args[0].0) } else { "the inputs are too large".into() };
+                return Err(value_error(out_name, format!("the result is not finite: {why}")));
+            }
+            Ok(match out_shape {
+                [_] => PyArray1::from_slice(py, &r).into_any(),
+                _ => new_array(py, out_shape, r.to_vec())?.into_any(),
+            })
+        };
+        let fast: [Option<Vector6<f64>>; K] = std::array::from_fn(|i| fast6(args[i].1));
+        if fast.iter().all(Option::is_some) {
+            return one(fast.map(|v| v.unwrap_or_default()));
+        }
+        let mut states = Vec::with_capacity(K);
+        for (name, obj) in args {
+            let s = States::new(obj, name)?;
+            if let Some(first) = states.first() {
+                same_shape(args[0].0, first, name, &s)?;
+            }
+            states.push(s);
+        }
+        let Some(n) = states[0].batch else {
+            return one(std::array::from_fn(|i| states[i].single()));
+        };
+        let mut rows: [&[f64]; K] = [&[]; K];
+        for (i, s) in states.iter().enumerate() {
+            rows[i] = s.rows()?;
+        }
+        let named: [(&'static str, &[f64]); K] = std::array::from_fn(|i| (args[i].0, rows[i]));
+        let shape: Vec<usize> = std::iter::once(n).chain(out_shape.iter().copied()).collect();
+        let out = zeros(py, &shape)?;
+        // SAFETY: `out` is new and no other reference to its data exists.
+        let o = unsafe { out.as_slice_mut() }.map_err(internal)?;
+        py.detach(|| {
+            checked_chunks(&named, W, o, out_name, |ins, rows| match batch {
+                Some(f) => f(robot, ins, rows).map_err(Stop::Core),
+                None => {
+                    for (k, r) in rows.chunks_exact_mut(W).enumerate() {
+                        r.copy_from_slice(&single(robot, &std::array::from_fn(|i| row(ins[i], k))));
+                    }
+                    Ok(())
+                }
+            })
+        })
+        .map_err(|e| match e {
+            Stop::Row(e) => bad_row_error(e, &named),
+            Stop::Core(e) => internal(e),
+        })?;
+        Ok(out.into_any())
+    }
 }
