@@ -1,4 +1,4 @@
-//! The speed goals of issue #18, each printed as a ratio to its reference
+//! The inverse-dynamics speed figures, each printed as a ratio to its reference
 //! measured in the same run: `cargo bench --bench speed` (and the same with
 //! `RUSTFLAGS="-C target-cpu=native"`; `scripts/bench-speed.sh` runs both).
 //!
@@ -268,7 +268,7 @@ fn main() {
     }
     let pin_after = pinocchio_rnea(root);
     println!(
-        "\nissue #18 figures, one run ({build} build: compiled for {}; rnea_batch runs {} lanes):",
+        "\nspeed figures, one run ({build} build: compiled for {}; rnea_batch runs {} lanes):",
         if build == "default" { "x86-64" } else { "this CPU" },
         simd_lanes()
     );

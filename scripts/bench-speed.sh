@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The speed figures of issue #18, each with its reference from the same run:
+# The inverse-dynamics speed figures, each with its reference from the same run:
 #
 #   scripts/bench-speed.sh [--rounds R] [--python]
 #
@@ -39,10 +39,10 @@ for r in $(seq "$rounds"); do
         echo "# round $r, $build build; load average $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$log"
         if [ "$build" = native ]; then
             RUSTFLAGS="-C target-cpu=native" CARGO_TARGET_DIR="$ROOT/target/native" \
-                cargo bench --bench speed 2>/dev/null | sed -n '/^issue #18 figures/,$p' | tee -a "$log"
+                cargo bench --bench speed 2>/dev/null | sed -n '/^speed figures/,$p' | tee -a "$log"
         else
             CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}" \
-                cargo bench --bench speed 2>/dev/null | sed -n '/^issue #18 figures/,$p' | tee -a "$log"
+                cargo bench --bench speed 2>/dev/null | sed -n '/^speed figures/,$p' | tee -a "$log"
         fi
     done
 done

@@ -17,7 +17,7 @@ import pathlib
 import sys
 import time
 
-# One core each, as the figure is stated: OpenBLAS's worker threads (numpy's,
+# One core each, as the figure is stated: OpenBLAS's worker threads (numpy's,
 # which toppra calls) otherwise spin on the second vCPU after each call, and on this
 # two-vCPU machine they took time from whichever call ran next.
 for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):

@@ -1,4 +1,4 @@
-//! Hostile input (issue 19): each class of input that crashed, lied or was
+//! Hostile input: each class of input that crashed, lied or was
 //! silently accepted, with the refusal that replaces it.
 
 use m16ib_core::io::input::MAX_URDF_BYTES;

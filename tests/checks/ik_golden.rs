@@ -2,7 +2,7 @@
 //! (crates.io, a dev-dependency), called here directly.
 //!
 //! - ROS-Industrial's M-16iB (its URDF in ../shared/testdata, skipped with a message
-//!   when absent) with the OPW parameters, in the file's own joint convention:
+//!   when absent) with its OPW parameters, in the file's own joint convention:
 //!   a1 0.15, a2 −0.10, b 0, c1 0.525, c2 0.77, c3 0.74, c4 0.10, offsets
 //!   [0, 0, −90°, 0, 0, 180°], signs [1, 1, −1, −1, −1, −1].
 //! - The report's DH model with the same parameters but a2 = +0.10: its elbow offset
@@ -26,7 +26,7 @@ use rs_opw_kinematics::kinematic_traits::Kinematics as _;
 use rs_opw_kinematics::kinematics_impl::OPWKinematics;
 use rs_opw_kinematics::parameters::opw_kinematics::Parameters;
 
-/// The parameters, with the elbow offset a2 given.
+/// Those OPW parameters, with the elbow offset a2 given.
 fn opw_with(a2: f64) -> OPWKinematics {
     OPWKinematics::new(Parameters {
         a1: 0.15,
@@ -249,7 +249,7 @@ fn the_opw_parameters_derived_from_the_models() {
     };
     let urdf = Robot::from_urdf_file(&path, None, None, Payload::point(0.0).unwrap()).unwrap();
     let p = check(&urdf, -0.10);
-    // The offsets and signs, for ROS-Industrial's file.
+    // The joint offsets and signs of ROS-Industrial's file.
     let offsets = [0.0, 0.0, -FRAC_PI_2, 0.0, 0.0, PI];
     assert!(p.offsets.iter().zip(offsets).all(|(x, y)| wrap(x - y).abs() < 1e-12), "{p:?}");
     assert_eq!(p.signs, [1.0, 1.0, -1.0, -1.0, -1.0, -1.0]);

@@ -197,7 +197,7 @@ fn the_optimal_profile_on_the_exact_line_stays_on_it_and_matches_the_spline_s_ti
 
 #[test]
 fn on_every_grid_interval_some_constraint_is_active() {
-    // The bang-bang structure of a time-optimal profile (issue #14): on each interval
+    // The bang-bang structure of a time-optimal profile: on each interval
     // [s_i, s_{i+1}] the chosen (u_i, x_i) either meets a limit at s_i — joint speed,
     // acceleration or torque, recomputed here from the spline and `Robot::rnea`, not from
     // the solver's rows (so the rows are checked against the dynamics too) — or ends on

@@ -1,4 +1,4 @@
-"""Hostile input through Python (issue 19): exceptions, never a segfault, an
+"""Hostile input through Python: exceptions, never a segfault, an
 abort, a NaN or a loop that Ctrl-C cannot stop."""
 
 import os

@@ -50,7 +50,7 @@ def test_retime_agrees_with_toppra_on_the_lift_s_path(robot):
     reference = toppra_duration(robot, np.asarray(plan.q), {**LIMITS}, 400)
     # The same grid, spline and constraints: the same optimum (to ~1e-7), then m16ib's output is
     # slowed by the least factor that keeps every sample within the limits between grid
-    # points (here ~1e-4). The issue asks for 0.5 %.
+    # points (here ~1e-4); the test allows 1e-3.
     assert abs(fast.duration - reference) / reference < 1e-3, (fast.duration, reference)
     assert fast.duration >= reference * (1 - 1e-6)
 

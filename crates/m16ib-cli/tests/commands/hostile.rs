@@ -1,4 +1,4 @@
-//! Hostile input through the command line (issue 19): a clean message and
+//! Hostile input through the command line: a clean message and
 //! the documented exit code, never a crash, never garbage with exit 0, and
 //! no output written.
 
