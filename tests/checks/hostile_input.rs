@@ -309,3 +309,12 @@ fn an_unreachable_ik_stops_when_interrupted() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_tiny_dt_is_refused_with_a_readable_sample_count() {
+    let path = LinePath { dt: 1e-300, ..LinePath::default() };
+    let msg = path.validate().unwrap_err().to_string();
+    // 10 s / 1e-300 s: the count in e-notation, not three hundred digits.
+    assert!(msg.contains("e300 samples") || msg.contains("e301 samples"), "{msg}");
+    assert!(msg.len() < 200, "{msg}");
+}

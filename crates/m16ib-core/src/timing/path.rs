@@ -124,7 +124,10 @@ impl LinePath {
             return Err(Error::invalid(
                 "dt",
                 dt,
-                format!("time = {time} s at dt = {dt} s gives {steps:.0} samples; at most {MAX_POINTS} are allowed"),
+                format!(
+                    "time = {time} s at dt = {dt} s gives {} samples; at most {MAX_POINTS} are allowed",
+                    Number(steps.round())
+                ),
             ));
         }
         let bytes = (steps + 1.0) * JOB_BYTES_PER_SAMPLE as f64;
