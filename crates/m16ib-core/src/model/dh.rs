@@ -10,6 +10,21 @@ use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 
 use crate::math::pose::Pose;
 
+/// Which of the exact twists α is: 0 for 0, 1 for +90°, 2 for −90°, 3 for any other
+/// (as the twist bits of a structure code, `crate::model::structure`).
+pub const fn exact_twist(alpha: f64) -> u32 {
+    use std::f64::consts::FRAC_PI_2;
+    if alpha == 0.0 {
+        0
+    } else if alpha == FRAC_PI_2 {
+        1
+    } else if alpha == -FRAC_PI_2 {
+        2
+    } else {
+        3
+    }
+}
+
 /// One row of the DH table: a_i, b_i (m) and the twist α_i (rad).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DhRow {
@@ -25,15 +40,11 @@ impl DhRow {
     /// (sin α_i, cos α_i), exact for the twists 0 and ±90° (f64's cos(π/2) is 6e-17, not 0).
     #[inline]
     pub fn twist_sin_cos(&self) -> (f64, f64) {
-        use std::f64::consts::FRAC_PI_2;
-        if self.alpha == 0.0 {
-            (0.0, 1.0)
-        } else if self.alpha == FRAC_PI_2 {
-            (1.0, 0.0)
-        } else if self.alpha == -FRAC_PI_2 {
-            (-1.0, 0.0)
-        } else {
-            self.alpha.sin_cos()
+        match exact_twist(self.alpha) {
+            0 => (0.0, 1.0),
+            1 => (1.0, 0.0),
+            2 => (-1.0, 0.0),
+            _ => self.alpha.sin_cos(),
         }
     }
 

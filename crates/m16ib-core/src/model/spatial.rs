@@ -504,7 +504,7 @@ impl SpatialBodies {
             pos: placements.map(|(_, p)| p),
             inertia,
             a_base: Sv::new(Vector3::zeros(), -gravity),
-            structure: structure::pack(structure::placements(codes), 5),
+            structure: structure::pack(structure::placement_parts(codes), 5),
             armature: [0.0; NJ],
         }
     }

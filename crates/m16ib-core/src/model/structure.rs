@@ -22,10 +22,10 @@
 //! recursions read; the base's placement B = M_0 has a code of that part only.
 
 use nalgebra::{Matrix3, Vector3};
-use std::f64::consts::FRAC_PI_2;
 
 use crate::math::consts::NJ;
 use crate::model::chain::Kinematics;
+use crate::model::dh::{exact_twist, DhRow};
 
 /// A body's structure (see the module doc for its bits).
 pub type Code = u32;
@@ -37,19 +37,6 @@ pub const ANY: Code = (1 << 11) - 1;
 /// mρ in F_{i+1} and I_O's off-diagonal products (xy, xz, yz).
 pub const fn code(twist: u32, p: [f64; 3], m_rho: [f64; 3], i_o_off_diagonal: [f64; 3]) -> Code {
     twist | mask(p) << 2 | mask(m_rho) << 5 | mask(i_o_off_diagonal) << 8
-}
-
-/// The twist bits of Rx(α) for a DH row's α (3 unless α is 0 or ±90°).
-pub const fn dh_twist(alpha: f64) -> u32 {
-    if alpha == 0.0 {
-        0
-    } else if alpha == FRAC_PI_2 {
-        1
-    } else if alpha == -FRAC_PI_2 {
-        2
-    } else {
-        3
-    }
 }
 
 /// The non-zero components of v (x: 1, y: 2, z: 4).
@@ -106,7 +93,7 @@ pub const fn pack<const N: usize>(codes: [Code; N], width: u32) -> u64 {
 }
 
 /// The placement parts of codes ([`placement`]).
-pub const fn placements<const N: usize>(codes: [Code; N]) -> [Code; N] {
+pub const fn placement_parts<const N: usize>(codes: [Code; N]) -> [Code; N] {
     let mut p = codes;
     let mut i = 0;
     while i < N {
@@ -147,13 +134,13 @@ pub fn permute<T: Copy + std::ops::Neg<Output = T>>(bits: u32, transpose: bool, 
 }
 
 impl Twist {
-    /// Rx(α) of a DH row, exact for α = 0, ±90°.
-    pub fn of_dh(alpha: f64, (s, c): (f64, f64)) -> Twist {
-        match dh_twist(alpha) {
+    /// Rx(α_i) of a DH row, exact for α = 0, ±90°.
+    pub fn of_dh(row: &DhRow) -> Twist {
+        match exact_twist(row.alpha) {
             0 => Twist::Zero,
             1 => Twist::PlusHalfPi,
             2 => Twist::MinusHalfPi,
-            _ => Twist::X((s, c)),
+            _ => Twist::X(row.twist_sin_cos()),
         }
     }
 
@@ -196,7 +183,7 @@ pub fn placements_of(kin: &Kinematics) -> [(Twist, Vector3<f64>); NJ + 1] {
             0 => (Twist::Zero, Vector3::zeros()),
             _ => {
                 let row = &dh[i - 1];
-                (Twist::of_dh(row.alpha, row.twist_sin_cos()), Vector3::new(row.a, 0.0, row.b))
+                (Twist::of_dh(row), Vector3::new(row.a, 0.0, row.b))
             }
         }),
         Kinematics::Placements { base, placements } => std::array::from_fn(|i| {
@@ -210,6 +197,7 @@ pub fn placements_of(kin: &Kinematics) -> [(Twist, Vector3<f64>); NJ + 1] {
 mod tests {
     use super::*;
     use nalgebra::Rotation3;
+    use std::f64::consts::FRAC_PI_2;
 
     #[test]
     fn the_permutations_are_the_rotations_about_x() {
@@ -218,7 +206,7 @@ mod tests {
             let v = Vector3::new(0.3, -1.7, 2.9);
             assert!((t.mul(&v) - r * v).amax() < 1e-15);
             assert!((t.tr_mul(&v) - r.transpose() * v).amax() < 1e-15);
-            assert_eq!(t.bits(), dh_twist(alpha));
+            assert_eq!(t.bits(), exact_twist(alpha));
         }
         let (s, c) = 0.4f64.sin_cos();
         let r = Rotation3::from_axis_angle(&Vector3::x_axis(), 0.4).into_inner();

@@ -26,7 +26,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::Preset;
 use crate::math::consts::{G, NJ, NM};
 use crate::model::chain::Kinematics;
-use crate::model::dh::DhRow;
+use crate::model::dh::{exact_twist, DhRow};
 use crate::model::inertia::{Inertial, Payload};
 use crate::model::robot::{JointLimits, Names, Robot};
 use crate::model::structure::{self, Code};
@@ -90,12 +90,8 @@ pub(crate) const STRUCTURE: [Code; 5] = {
     while i < 5 {
         let (m, [x, y, z], _) = LINKS[i];
         let p = [DH[i].a, 0.0, DH[i].b];
-        codes[i] = structure::code(
-            structure::dh_twist(DH[i].alpha),
-            p,
-            [m * x, m * y, m * z],
-            [m * x * y, m * x * z, m * y * z],
-        );
+        codes[i] =
+            structure::code(exact_twist(DH[i].alpha), p, [m * x, m * y, m * z], [m * x * y, m * x * z, m * y * z]);
         i += 1;
     }
     codes
@@ -103,14 +99,13 @@ pub(crate) const STRUCTURE: [Code; 5] = {
 
 /// Body 6 as the fast recursion is compiled for it: the twist and p = (0, 0, b)
 /// of its DH row; any mρ and I_O (they hold the payload's, whatever it is).
-pub(crate) const BODY6: Code =
-    structure::code(structure::dh_twist(DH[5].alpha), [DH[5].a, 0.0, DH[5].b], [1.0; 3], [1.0; 3]);
+pub(crate) const BODY6: Code = structure::code(exact_twist(DH[5].alpha), [DH[5].a, 0.0, DH[5].b], [1.0; 3], [1.0; 3]);
 
 /// The placement codes ([`structure::placement`]) of B = 1 and M_1 … M_5: the
 /// structure of the transforms ^iX_λ(i), i = 1…6, that the mass matrix and the
 /// forward dynamics are compiled for.
 pub(crate) const TRANSFORMS: [Code; NJ] = {
-    let p = structure::placements(STRUCTURE);
+    let p = structure::placement_parts(STRUCTURE);
     [0, p[0], p[1], p[2], p[3], p[4]]
 };
 
