@@ -2,6 +2,7 @@
 differences, IK round trips, batch against per-state calls, the report's
 static torques, and lift() against the core's own CSV and .trj writers."""
 
+import errno
 import os
 import pathlib
 
@@ -324,6 +325,28 @@ def test_writers_raise_os_error(traj, tmp_path):
     with pytest.raises(OSError):
         traj.write_csv(tmp_path / "missing" / "lift.csv")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_writing_onto_what_is_not_a_regular_file_raises_os_errors(traj, tmp_path):
+    # As open() does: a folder in the output's place is IsADirectoryError, and any other
+    # non-regular file (a FIFO here) an OSError, each with errno and filename, nothing written.
+    folder = tmp_path / "lift.trj"
+    folder.mkdir()
+    for write in (traj.write_trj, traj.write_csv, traj.write_mcap):
+        with pytest.raises(IsADirectoryError) as e:
+            write(folder)
+        assert e.value.errno == errno.EISDIR and e.value.filename == str(folder), e.value
+        assert "a folder is in its place" in str(e.value)
+    if hasattr(os, "mkfifo"):
+        fifo = tmp_path / "fifo.csv"
+        os.mkfifo(fifo)
+        with pytest.raises(OSError) as e:
+            traj.write_csv(fifo)
+        assert not isinstance(e.value, IsADirectoryError) and e.value.errno == errno.EEXIST, e.value
+        assert e.value.filename == str(fifo) and "FIFO" in str(e.value)
+    # Nothing beside them: no temporary left behind.
+    assert {p.name for p in tmp_path.iterdir()} <= {"fifo.csv", "lift.trj"}
+    assert list(folder.iterdir()) == []
 
 
 def test_summary(traj):

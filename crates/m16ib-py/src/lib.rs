@@ -32,7 +32,14 @@ create_exception!(
      (out of reach, or too close to a singularity) or the solution lies outside a joint range."
 );
 
-/// The Python exception for a core error (message: the core error's Display).
+/// `errno` values of Linux, macOS and Windows' C runtime alike (Python maps them to
+/// `IsADirectoryError` and `FileExistsError`).
+const EISDIR: i32 = 21;
+const EEXIST: i32 = 17;
+
+/// The Python exception for a core error (message: the core error's Display): `OSError`
+/// (its subclass for the `errno`) for a file that cannot be read or written, `MemoryError`
+/// for a job too large, `IkError` for an unreachable pose, `ValueError` for everything else.
 pub(crate) fn core_error(e: Error) -> PyErr {
     let msg = e.to_string();
     match (&e, e.root()) {
@@ -40,6 +47,13 @@ pub(crate) fn core_error(e: Error) -> PyErr {
             Some(errno) => PyOSError::new_err((errno, source.to_string(), path.display().to_string())),
             None => PyOSError::new_err(msg),
         },
+        // Something other than a regular file where an output goes: what `open()` raises for a
+        // folder (IsADirectoryError, EISDIR), FileExistsError (EEXIST: the place is taken) for a
+        // link, FIFO, device or socket; both OSErrors with `errno` and `filename`.
+        (Error::NotRegularFile { path, kind }, _) => {
+            let errno = if *kind == "folder" { EISDIR } else { EEXIST };
+            PyOSError::new_err((errno, msg, path.display().to_string()))
+        }
         (_, Error::IkNotConverged { .. } | Error::JointOutOfRange { .. }) => IkError::new_err(msg),
         (_, Error::OutOfMemory { .. }) => PyMemoryError::new_err(msg),
         (_, Error::OutOfReach { .. } | Error::NoSolutionWithinLimits { .. }) => IkError::new_err(msg),
