@@ -41,6 +41,9 @@ pub enum Command {
     /// The lift's envelope: `lift` at every point of a payload × height × time grid (on every
     /// core), one row per point in DIR/sweep.csv, and heat maps of feasibility and peak torque.
     Sweep(crate::commands::sweep::SweepArgs),
+    /// Remove what killed runs left in output folders (hidden temporaries and backups) and
+    /// roll back their unfinished commits, naming each (every run also does this where it writes).
+    Clean(crate::commands::clean::CleanArgs),
 }
 
 /// `--robot`, `--base-link`, `--tip-link` and `--mass`, shared by `lift`, `dynamics` and `simulate`.
@@ -203,4 +206,64 @@ pub(crate) fn inertia6(s: &str) -> Result<[f64; 6], String> {
 /// Six comma-separated finite numbers.
 pub(crate) fn vec6(s: &str) -> Result<[f64; 6], String> {
     vector(s, "Q1,Q2,Q3,Q4,Q5,Q6")
+}
+
+impl Cli {
+    /// The command line as clap parses it, after one check clap cannot make: a flag whose
+    /// value may start with `-` (a negative number, a list such as `--start -0.2,0.6,0.38`)
+    /// never takes another of the command's flags as its value. `m16ib lift --time --height
+    /// 0.2` says that `--time` needs a value (clap alone took `--height` for it and then
+    /// refused `0.2`).
+    pub fn parse_checked() -> Self {
+        let argv: Vec<std::ffi::OsString> = std::env::args_os().collect();
+        if let Some(e) = flag_taken_as_value(&argv) {
+            e.exit();
+        }
+        Self::parse_from(argv)
+    }
+}
+
+/// The usage error for the first flag of `argv` that allows hyphen-led values and is followed by
+/// another flag of its command instead of a value (`--time --height`), `None` when there is none.
+fn flag_taken_as_value(argv: &[std::ffi::OsString]) -> Option<clap::Error> {
+    use clap::CommandFactory as _;
+    let mut top = Cli::command();
+    top.build();
+    let tokens: Vec<&str> = argv.iter().skip(1).map(|a| a.to_str().unwrap_or("")).collect();
+    let at = tokens.iter().position(|t| top.find_subcommand(t).is_some())?;
+    let command = top.find_subcommand_mut(tokens[at])?;
+    // A token that names one of the command's flags (`--name`, `--name=…`, `-c`).
+    let flag = |command: &clap::Command, t: &str| -> Option<clap::Arg> {
+        if let Some(long) = t.strip_prefix("--") {
+            let long = long.split('=').next().unwrap_or("");
+            command.get_arguments().find(|a| a.get_long() == Some(long) || (long == "help" && a.get_id() == "help"))
+        } else {
+            let mut c = t.strip_prefix('-')?.chars();
+            let (short, None) = (c.next()?, c.next()) else { return None };
+            command.get_arguments().find(|a| a.get_short() == Some(short))
+        }
+        .cloned()
+    };
+    let rest = &tokens[at + 1..];
+    for (i, t) in rest.iter().enumerate() {
+        if *t == "--" {
+            break;
+        }
+        let Some(arg) = flag(command, t).filter(|_| !t.contains('=')) else { continue };
+        if !(arg.is_allow_hyphen_values_set() && arg.get_action().takes_values()) {
+            continue;
+        }
+        let Some(next) = rest.get(i + 1) else { continue };
+        if let Some(other) = flag(command, next) {
+            let name =
+                arg.get_long().map_or_else(|| format!("-{}", arg.get_short().unwrap_or('?')), |l| format!("--{l}"));
+            let value = arg.get_value_names().and_then(|v| v.first()).map_or_else(String::new, |v| format!(" <{v}>"));
+            let other = other.get_long().map_or_else(|| next.to_string(), |l| format!("--{l}"));
+            return Some(command.error(
+                clap::error::ErrorKind::InvalidValue,
+                format!("a value is required for '{name}{value}' but none was supplied ('{other}' is a flag)"),
+            ));
+        }
+    }
+    None
 }

@@ -26,11 +26,9 @@ mod verdict;
 
 use std::process::ExitCode;
 
-use clap::Parser;
-
 fn main() -> ExitCode {
     ignore_file_size_signal();
-    let cli = args::Cli::parse();
+    let cli = args::Cli::parse_checked();
     let result = match cli.command {
         args::Command::Lift(a) => commands::lift::run(&a),
         args::Command::Dynamics(a) => commands::dynamics::run(&a),
@@ -40,6 +38,7 @@ fn main() -> ExitCode {
         args::Command::Ik(a) => commands::ik::run(&a),
         args::Command::Robot(a) => commands::robot::run(&a),
         args::Command::Sweep(a) => commands::sweep::run(&a),
+        args::Command::Clean(a) => commands::clean::run(&a),
     };
     match result {
         Ok(code) => code,

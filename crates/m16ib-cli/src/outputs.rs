@@ -46,12 +46,46 @@ pub fn say_written(
     serve(live, visuals)
 }
 
+/// The longest file name a stem may have: every name a command derives from it
+/// (`STEM.retimed.summary.json`, `plots/STEM.retimed_fig10_end_effector_acceleration.png`:
+/// at most 44 bytes more) then fits the 255 bytes of a name on Linux's, macOS's and
+/// Windows' file systems.
+pub const MAX_STEM_BYTES: usize = 255 - 64;
+
 /// The stem of the input file `path` (given as `--name`) that names a run's outputs.
+/// A stem longer than [`MAX_STEM_BYTES`] is shortened, so that a valid input never
+/// fails when its outputs are written: cut at a character boundary and ended by `~`
+/// and eight hex digits of a hash of the whole stem (two long names that differ only
+/// past the cut keep apart), with a note on stderr.
 pub fn stem_of(path: &Path, name: &'static str) -> Result<String> {
-    path.file_stem()
+    let stem = path
+        .file_stem()
         .filter(|s| !s.is_empty())
         .map(|s| s.to_string_lossy().into_owned())
-        .ok_or_else(|| Error::invalid(name, path.display(), "has no file name to name the output after"))
+        .ok_or_else(|| Error::invalid(name, path.display(), "has no file name to name the output after"))?;
+    let short = shortened(&stem);
+    if short != stem {
+        eprintln!(
+            "note: --{name} {}: its stem is {} bytes, the outputs are named after `{short}` \
+             (a file name holds 255 bytes)",
+            path.display(),
+            stem.len()
+        );
+    }
+    Ok(short)
+}
+
+/// `stem` itself when it fits [`MAX_STEM_BYTES`], else its start and `~HASH` (FNV-1a, 32 bits).
+fn shortened(stem: &str) -> String {
+    if stem.len() <= MAX_STEM_BYTES {
+        return stem.to_string();
+    }
+    let hash = stem.bytes().fold(0x811c_9dc5u32, |h, b| (h ^ u32::from(b)).wrapping_mul(0x0100_0193));
+    let mut cut = MAX_STEM_BYTES - 9;
+    while !stem.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    format!("{}~{hash:08x}", &stem[..cut])
 }
 
 /// What the visual outputs show: `traj` of `robot`, beside the `plan` it
@@ -115,6 +149,7 @@ pub fn write_run<'a>(
                 staged.add(plots.path.join(format!("{prefix}{}", f.file_name)), &f.png)?;
             }
         }
+        note_cleaned(staged.cleaned());
         staged.commit()
     })();
     let paths = written.inspect_err(|_| {
@@ -183,10 +218,42 @@ pub fn write_files(dir: &Path, files: &[(String, Vec<u8>)], plots: &[(String, Ve
                 staged.add(p.path.join(name), bytes)?;
             }
         }
+        note_cleaned(staged.cleaned());
         staged.commit()
     })();
     written.inspect_err(|_| {
         plot_dir.iter().for_each(OutDir::remove_created);
         out.remove_created()
     })
+}
+
+/// Tells on stderr what the run cleaned up before writing: the leftovers of killed runs.
+fn note_cleaned(cleaned: &m16ib_core::io::output::Cleaned) {
+    for j in &cleaned.rolled_back {
+        eprintln!("note: rolled back the unfinished commit of a killed run (its journal {})", j.display());
+    }
+    for f in &cleaned.removed {
+        eprintln!("note: removed {}, left by a killed run", f.display());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_long_stem_is_cut_at_a_character_boundary_and_keeps_apart_from_its_neighbours() {
+        assert_eq!(shortened("lift"), "lift");
+        let exact = "s".repeat(MAX_STEM_BYTES);
+        assert_eq!(shortened(&exact), exact);
+        // Two-byte characters: the cut falls between them, never inside one.
+        let (a, b) = ("é".repeat(200) + "a", "é".repeat(200) + "b");
+        let (sa, sb) = (shortened(&a), shortened(&b));
+        assert!(sa.len() <= MAX_STEM_BYTES && sb.len() <= MAX_STEM_BYTES, "{} {}", sa.len(), sb.len());
+        assert!(sa.starts_with("éé") && sa[..sa.len() - 9].chars().all(|c| c == 'é'), "{sa}");
+        assert_ne!(sa, sb);
+        // The longest derived name fits a file name.
+        let name = format!("{sa}.retimed_fig10_end_effector_acceleration.png");
+        assert!(name.len() <= 255, "{}", name.len());
+    }
 }

@@ -1,5 +1,6 @@
 //! One module per command, each with its own arguments and its `run`.
 
+pub mod clean;
 pub mod dynamics;
 pub mod ik;
 pub mod lift;

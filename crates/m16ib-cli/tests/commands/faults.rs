@@ -13,7 +13,6 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use crate::support::{m16ib, ok, s};
-use m16ib_core::io::output::clean_stale;
 
 /// The files under `dir` (relative path → bytes) and m16ib's temporaries there.
 fn snapshot(dir: &Path) -> (BTreeMap<String, Vec<u8>>, Vec<String>) {
@@ -52,7 +51,7 @@ struct Sets<'a> {
 
 /// Checks the folder `dir` of a killed run: every file whole (the old or the new
 /// version), none missing; then the cleanup of the next run (`next_run`: the run
-/// itself, or else only its first step, [`clean_stale`]) leaves exactly the old set
+/// itself, or else `m16ib clean`) leaves exactly the old set
 /// or exactly the new one and no temporaries. Returns what the kill left:
 /// `old`, `new` or `mixed`, and `temporaries` when there were some.
 fn check_killed(dir: &Path, sets: &Sets, label: &str, next_run: bool) -> String {
@@ -77,10 +76,20 @@ fn check_killed(dir: &Path, sets: &Sets, label: &str, next_run: bool) -> String 
         assert!(temps.is_empty(), "{label}: the next run left {temps:?}");
         assert!(&files == new, "{label}: the next run did not write the new set");
     } else {
-        if dir.join("plots").is_dir() {
-            clean_stale(&dir.join("plots")).unwrap();
+        // `m16ib clean` names what it rolls back and removes: every journal, and every
+        // leftover when there was no journal to roll back (a journal's own temporaries
+        // and backups go with its roll-back).
+        let o = m16ib(&["clean", s(dir)]);
+        ok(&o);
+        let said = String::from_utf8_lossy(&o.stdout);
+        let journals: Vec<_> = temps.iter().filter(|t| t.ends_with(".jnl")).collect();
+        for t in if journals.is_empty() { temps.iter().collect() } else { journals } {
+            assert!(
+                said.contains(&format!("{}", dir.join(t).display())),
+                "{label}: `m16ib clean` did not name {t}: {said}"
+            );
         }
-        clean_stale(dir).unwrap();
+        assert_eq!(said.contains("nothing left behind"), temps.is_empty(), "{label}: {said}");
         let (files, temps) = snapshot(dir);
         assert!(temps.is_empty(), "{label}: left {temps:?}");
         assert!(&files == old || &files == new, "{label}: neither the old set nor the new one after the cleanup");
@@ -307,32 +316,81 @@ fn something_else_in_an_outputs_place_is_refused_before_anything_changes() {
 }
 
 #[test]
-fn a_stem_as_long_as_its_outputs_allow_is_not_too_long_for_the_temporaries() {
-    // Before, `.STEM.csv.PID.tmp` failed with a 251-character stem although STEM.csv
-    // (255 bytes) fits. The stem here is as long as the longest output name allows
-    // (251 when STEM.csv is the only one).
+fn the_longest_stems_leave_no_temporaries_and_no_name_too_long() {
+    // A stem of 191 bytes (the most that is kept whole: every derived name then fits 255
+    // bytes) names its outputs as it is; one of 251 (the longest an input `STEM.trj` can
+    // have) is shortened. Either way every output is written, under its final name, and no
+    // temporary is left.
     let input = scratch_path!("long-stem-input");
     ok(&m16ib(&["lift", "--no-mcap", "--no-plots", "--out", s(&input)]));
-    let probe = scratch_path!("long-stem-probe");
-    ok(&m16ib(&["dynamics", "--trj", s(&input.join("lift.trj")), "--no-mcap", "--no-plots", "--out", s(&probe)]));
-    let longest_suffix = snapshot(&probe).0.keys().map(|n| n.len() - "lift".len()).max().unwrap();
-    let stem = "s".repeat(255 - longest_suffix);
-    eprintln!("a {}-character stem", stem.len());
-    let trj = input.join(format!("{stem}.trj"));
-    std::fs::rename(input.join("lift.trj"), &trj).unwrap();
     let out = scratch_path!("long-stem");
-    ok(&m16ib(&["dynamics", "--trj", s(&trj), "--no-mcap", "--no-plots", "--out", s(&out)]));
-    let (files, temps) = snapshot(&out);
-    assert!(files.contains_key(&format!("{stem}.csv")), "{:?}", files.keys());
-    assert!(temps.is_empty());
-    // A stem 9 characters longer (STEM.csv still fits, STEM.summary.json does not): refused
-    // by name, and nothing is written.
-    let longer = "s".repeat(stem.len() + 9);
-    let trj2 = input.join(format!("{longer}.trj"));
-    std::fs::copy(&trj, &trj2).unwrap();
-    let o = m16ib(&["dynamics", "--trj", s(&trj2), "--no-plots", "--out", s(&out)]);
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains(&longer) && stderr.contains("too long"), "{stderr}");
-    assert_eq!(snapshot(&out), (files, temps));
+    for (len, kept) in [(191, true), (251, false)] {
+        let stem = "s".repeat(len);
+        let trj = input.join(format!("{stem}.trj"));
+        std::fs::copy(input.join("lift.trj"), &trj).unwrap();
+        let o = m16ib(&["dynamics", "--trj", s(&trj), "--no-mcap", "--no-plots", "--out", s(&out)]);
+        ok(&o);
+        let (files, temps) = snapshot(&out);
+        assert!(temps.is_empty(), "{temps:?}");
+        assert_eq!(files.contains_key(&format!("{stem}.summary.json")), kept, "{:?}", files.keys());
+        assert_eq!(String::from_utf8_lossy(&o.stderr).contains("its stem is 251 bytes"), !kept);
+    }
+    let (files, _) = snapshot(&out);
+    assert_eq!(files.len(), 4, "{:?}", files.keys());
+    assert!(files.keys().all(|n| n.len() <= 255 && n.starts_with(&"s".repeat(182))), "{:?}", files.keys());
+}
+
+#[test]
+fn clean_removes_only_what_dead_runs_left_and_names_it() {
+    let dir = scratch_path!("clean");
+    ok(&m16ib(&["lift", "--no-mcap", "--out", s(&dir)]));
+    let before = snapshot(&dir).0;
+    // A process that is gone, and this one (alive): only the first one's leftovers go.
+    let mut child = Command::new("true").spawn().unwrap();
+    child.wait().unwrap();
+    let dead = child.id();
+    let live = std::process::id();
+    let left = [
+        dir.join(format!(".m16ib-{dead}-0123456789abcdef.tmp")),
+        dir.join("plots").join(format!(".m16ib-{dead}-fedcba9876543210.bak")),
+    ];
+    let kept = [
+        dir.join(format!(".m16ib-{live}-0123456789abcdef.tmp")),
+        dir.join(".m16ib-notes"),
+        dir.join(format!(".m16ib-{dead}-short.tmp")),
+    ];
+    for p in left.iter().chain(&kept) {
+        std::fs::write(p, "x").unwrap();
+    }
+    let o = m16ib(&["clean", s(&dir)]);
+    ok(&o);
+    let said = String::from_utf8_lossy(&o.stdout);
+    for p in &left {
+        assert!(said.contains(&format!("removed {}", p.display())), "{said}");
+        assert!(!p.exists(), "{}", p.display());
+    }
+    assert!(kept.iter().all(|p| p.exists()), "{said}");
+    assert_eq!(said.lines().count(), left.len(), "{said}");
+    // The outputs themselves are untouched, and a second clean finds nothing.
+    for p in &kept {
+        std::fs::remove_file(p).unwrap();
+    }
+    assert_eq!(snapshot(&dir).0, before);
+    let o = m16ib(&["clean", s(&dir)]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("nothing left behind"));
+    // A run cleans the folders it writes into and says so.
+    let stale = dir.join(format!(".m16ib-{dead}-00000000000000ff.tmp"));
+    std::fs::write(&stale, "x").unwrap();
+    let o = m16ib(&["lift", "--no-mcap", "--no-plots", "--out", s(&dir)]);
+    ok(&o);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains(&format!("note: removed {}, left by a killed run", stale.display())), "{err}");
+    assert!(!stale.exists());
+    // Not a folder, or absent: refused by name.
+    let o = m16ib(&["clean", s(&dir.join("lift.csv"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is not a folder"));
+    let o = m16ib(&["clean", s(&dir.join("absent"))]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("absent"));
 }

@@ -125,3 +125,69 @@ fn a_limits_file_with_a_key_twice_is_refused() {
         refused(&dir, &["lift", "--limits", "/dev/zero"], 1, &["/dev/zero", "1 MiB"]);
     }
 }
+
+#[test]
+fn a_flag_is_never_taken_for_the_value_of_another() {
+    let dir = scratch!("flag_as_value");
+    let traj = write(&dir, "t.csv", "t,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.2,0,0,0,0,0,0\n");
+    // Every command's flags that accept a leading '-' (negative numbers, lists), each
+    // followed by another flag of its command instead of its value.
+    let cases: &[(&[&str], &str, &str)] = &[
+        (&["lift", "--time", "--height", "0.2"], "--time", "--height"),
+        (&["lift", "--height", "--mass", "2"], "--height", "--mass"),
+        (&["lift", "--mass", "--dt", "0.04"], "--mass", "--dt"),
+        (&["lift", "--start", "--direction", "0,0,1"], "--start", "--direction"),
+        (&["lift", "--q0", "--payload-com", "0,0,0.1"], "--q0", "--payload-com"),
+        (&["lift", "--payload-inertia", "-h"], "--payload-inertia", "--help"),
+        (&["dynamics", "--trj", &traj, "--mass", "--dwell", "1"], "--mass", "--dwell"),
+        (&["simulate", "--csv", &traj, "--kp", "--kd", "1"], "--kp", "--kd"),
+        (&["retime", "--trj", &traj, "--dt", "--grid", "100"], "--dt", "--grid"),
+        (&["sweep", "--mass", "--height", "0.2"], "--mass", "--height"),
+        (&["sweep", "--time", "--jobs", "1"], "--time", "--jobs"),
+        (&["urdf", "--mass", "-o", "x.urdf"], "--mass", "--output"),
+        (&["ik", "--pose", "--robot", "m16ib"], "--pose", "--robot"),
+    ];
+    for (args, flag, next) in cases {
+        refused(&dir, args, 2, &[&format!("a value is required for '{flag}"), &format!("'{next}' is a flag")]);
+    }
+    // Negative numbers and hyphen-led lists still reach their own checks.
+    refused(&dir, &["lift", "--mass", "-1"], 2, &["--mass", "-1"]);
+    refused(&dir, &["lift", "--start", "-0.2,0.6", "--height", "0.2"], 2, &["--start"]);
+    refused(&dir, &["lift", "--time", "-inf"], 2, &["--time", "-inf"]);
+    // `--name=value` and values after `--` are the user's to give.
+    refused(&dir, &["lift", "--mass=--height"], 2, &["--mass"]);
+}
+
+#[test]
+fn an_input_whose_stem_fills_a_file_name_still_gets_its_outputs() {
+    let dir = scratch!("long_stem");
+    let plan = dir.join("plan");
+    assert!(m16ib(&["lift", "--out", plan.to_str().unwrap(), "--no-plots", "--no-mcap"]).status.success());
+    let csv = std::fs::read(plan.join("lift.csv")).unwrap();
+    // 251 bytes of stem and `.csv`: the longest name an input can have.
+    let (a, b) = ("a".repeat(250) + "1", "a".repeat(250) + "2");
+    let (pa, pb) = (write(&dir, &format!("{a}.csv"), &csv), write(&dir, &format!("{b}.csv"), &csv));
+    let out = dir.join("out");
+    for p in [&pa, &pb] {
+        let o = m16ib(&["dynamics", "--trj", p, "--out", out.to_str().unwrap(), "--no-plots"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{err}");
+        assert!(err.contains("its stem is 251 bytes"), "{err}");
+    }
+    for args in [["retime", "--trj", &pa, "--no-plots"], ["simulate", "--csv", &pa, "--no-mcap"]] {
+        let o = m16ib(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .chain(std::fs::read_dir(out.join("plots")).unwrap())
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    // Both inputs' outputs, apart (each summary its own), every name within 255 bytes.
+    let summaries: Vec<_> = names.iter().filter(|n| n.ends_with(".summary.json") && !n.contains(".retimed")).collect();
+    assert_eq!(summaries.len(), 2, "{names:?}");
+    assert!(names.iter().any(|n| n.ends_with(".retimed.summary.json")), "{names:?}");
+    assert!(names.iter().any(|n| n.ends_with(".sim_fig10_end_effector_acceleration.png")), "{names:?}");
+    assert!(names.iter().all(|n| n == "plots" || (n.len() <= 255 && n.starts_with(&"a".repeat(150)))), "{names:?}");
+}

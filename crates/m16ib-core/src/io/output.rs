@@ -70,6 +70,8 @@ pub struct Staged {
     entries: Vec<Entry>,
     /// Folders already cleaned of dead runs' leftovers.
     swept: Vec<PathBuf>,
+    /// What that cleaning found.
+    cleaned: Cleaned,
 }
 
 /// The file a [`Staged::add_with`] or [`Staged::add_owned`] writer writes
@@ -151,7 +153,7 @@ impl Staged {
         let io = |source| Error::Io { action: "write", path: target.clone(), source };
         let dir = folder(&target).to_path_buf();
         if !self.swept.contains(&dir) {
-            clean_stale(&dir)?;
+            self.cleaned.extend(clean_stale(&dir)?);
             self.swept.push(dir.clone());
         }
         let existing = check_target(&target)?;
@@ -178,6 +180,12 @@ impl Staged {
             }
         }
         result
+    }
+
+    /// What the batch cleaned from its folders before writing into them (the
+    /// leftovers of runs that were killed), for the caller to report.
+    pub fn cleaned(&self) -> &Cleaned {
+        &self.cleaned
     }
 
     /// Renames every temporary file onto its target, all or none (see the module doc).
@@ -255,25 +263,51 @@ pub fn write_atomic(target: impl AsRef<Path>, bytes: &[u8]) -> Result<()> {
     s.commit().map(|_| ())
 }
 
+/// What [`clean_stale`] did: the journals of commits cut short it rolled back
+/// (each restoring the files its commit had replaced), and the temporaries and
+/// backups it removed.
+#[derive(Debug, Default, Clone, PartialEq, Eq)]
+pub struct Cleaned {
+    /// The journals rolled back and removed.
+    pub rolled_back: Vec<PathBuf>,
+    /// The temporaries and backups removed.
+    pub removed: Vec<PathBuf>,
+}
+
+impl Cleaned {
+    /// Nothing was left behind.
+    pub fn is_empty(&self) -> bool {
+        self.rolled_back.is_empty() && self.removed.is_empty()
+    }
+
+    /// Adds what another folder's cleaning did.
+    pub fn extend(&mut self, other: Cleaned) {
+        self.rolled_back.extend(other.rolled_back);
+        self.removed.extend(other.removed);
+    }
+}
+
 /// Cleans `dir` of what runs that are gone left behind: rolls back their
 /// commits cut short (journals in `dir` and in its parent folder), then removes
-/// their temporaries and backups. [`Staged`] does this for every folder it
-/// writes into; a file that does not belong to m16ib is never touched.
-pub fn clean_stale(dir: &Path) -> Result<()> {
+/// their temporaries and backups, and says what it did. [`Staged`] does this for
+/// every folder it writes into; a file that does not belong to m16ib is never touched.
+pub fn clean_stale(dir: &Path) -> Result<Cleaned> {
+    let mut cleaned = Cleaned::default();
     let parent = dir.parent().map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p });
     for d in parent.into_iter().chain([dir]) {
         for (path, kind) in stale(d) {
             if kind == "jnl" {
                 recover(d, &path).map_err(|source| Error::Io { action: "roll back", path: path.clone(), source })?;
+                cleaned.rolled_back.push(path);
             }
         }
     }
     for (path, kind) in stale(dir) {
-        if kind != "jnl" {
-            let _ = fs::remove_file(&path);
+        if kind != "jnl" && fs::remove_file(&path).is_ok() {
+            cleaned.removed.push(path);
         }
     }
-    Ok(())
+    Ok(cleaned)
 }
 
 /// The folder a path's file lives in (`.` for a bare name).
