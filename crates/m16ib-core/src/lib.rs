@@ -72,7 +72,7 @@
 //! | [`io`] | [`input`](io::input) | bounded reads |
 //! |  | [`output`](io::output) | all-or-nothing output sets |
 //! |  | [`json_table`](io::json_table) | the JSON files of six values per key, read strictly |
-//! |  | [`xml_scan`](io::xml_scan) | the bounded, strict pre-scan of a URDF's XML |
+//! |  | [`xml_scan`](io::xml_scan) | the bounded, strict scan of a URDF's XML, down to its links and joints |
 //! |  | [`trj`](io::trj) | the report's `.trj` file: writer and strict reader |
 //! |  | [`csv`](io::csv) | the CSV of a trajectory: writer and strict reader |
 //! |  | [`drives_file`](io::drives_file) | the drives file (`--drives`) |

@@ -191,3 +191,63 @@ fn an_input_whose_stem_fills_a_file_name_still_gets_its_outputs() {
     assert!(names.iter().any(|n| n.ends_with(".sim_fig10_end_effector_acceleration.png")), "{names:?}");
     assert!(names.iter().all(|n| n == "plots" || (n.len() <= 255 && n.starts_with(&"a".repeat(150)))), "{names:?}");
 }
+
+/// The peak resident memory (bytes) and exit code of `m16ib args`, from the kernel's
+/// accounting of that one child (`wait4`), not of this test process.
+#[cfg(target_os = "linux")]
+#[allow(clippy::zombie_processes, reason = "the child is reaped by wait4, which also gives its usage")]
+fn peak_memory(args: &[&str]) -> (u64, i32) {
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_m16ib"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
+    // SAFETY: the pointers are to live locals; the child is this process's own.
+    let pid = unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut usage) };
+    assert_eq!(pid, child.id() as libc::pid_t);
+    (usage.ru_maxrss as u64 * 1024, libc::WEXITSTATUS(status))
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_urdf_costs_a_small_multiple_of_its_size_in_memory() {
+    let dir = scratch!("urdf_memory");
+    let arm = exported(&dir);
+    let show = |path: &str| {
+        let o = m16ib(&["robot", "--show", path]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).replace(path, "FILE")
+    };
+    let small = write(&dir, "arm.urdf", &arm);
+    let (base, code) = peak_memory(&["robot", "--show", &small]);
+    assert_eq!(code, 0);
+    // What m16ib does not read (200 000 empty elements; meshes and materials on every link)
+    // costs nothing, and leaves the model as it is; links and joints cost about their text.
+    let visual = "<visual><origin xyz=\"0 0 0\" rpy=\"0 0 0\"/><geometry><mesh filename=\"package://x/m.stl\"/>\
+                  </geometry><material name=\"m\"><color rgba=\"1 1 0 1\"/></material></visual>";
+    let dummy = |i| {
+        format!(
+            "<link name=\"d{i}\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" \
+             iyz=\"0\" izz=\"1\"/></inertial></link><joint name=\"dj{i}\" type=\"fixed\"><parent link=\"base_link\"/>\
+             <child link=\"d{i}\"/></joint>"
+        )
+    };
+    let cases = [
+        ("junk.urdf", arm.replace("</robot>", &("<a/>".repeat(200_000) + "</robot>")), true),
+        ("meshes.urdf", arm.replace("</link>", &(visual.repeat(500) + "</link>")), true),
+        ("links.urdf", arm.replace("</robot>", &((0..2000).map(dummy).collect::<String>() + "</robot>")), false),
+    ];
+    for (name, text, same_model) in cases {
+        let path = write(&dir, name, &text);
+        let (peak, code) = peak_memory(&["robot", "--show", &path]);
+        assert_eq!(code, 0, "{name}");
+        let (size, extra) = (text.len() as u64, peak.saturating_sub(base));
+        eprintln!("{name}: {} kB, {} kB more memory than the arm's {} kB", size / 1000, extra / 1000, base / 1000);
+        assert!(extra <= 3 * size + (4 << 20), "{name}: {size} bytes cost {extra} bytes of memory");
+        if same_model {
+            assert_eq!(show(&path), show(&small), "{name}");
+        }
+    }
+}

@@ -39,7 +39,7 @@
 //! spherical) joint in the chain, a non-finite number, a zero axis, a
 //! negative mass, a revolute joint without lower < upper, a mass above
 //! [`MAX_MASS`], an offset beyond [`MAX_LENGTH`], an inertia entry beyond
-//! [`MAX_INERTIA`]. The XML itself is first checked by [`crate::io::xml_scan`]
+//! [`MAX_INERTIA`]. The XML itself is first checked, and cut down to the links and joints, by [`crate::io::xml_scan`]
 //! (depth, size, characters, number lists).
 
 use std::collections::{HashMap, HashSet};
@@ -49,7 +49,7 @@ use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 use urdf_rs::JointType;
 
 use crate::io::input::{read_bounded, MAX_URDF_BYTES};
-use crate::io::xml_scan::check_urdf_xml;
+use crate::io::xml_scan::scan_urdf_xml;
 use crate::math::consts::{CONTINUOUS_RANGE, G, MAX_INERTIA, MAX_LENGTH, MAX_MASS, NJ};
 use crate::math::error::{Error, Number, Result};
 use crate::math::pose::Pose;
@@ -121,24 +121,6 @@ fn align_z(u: &Vector3<f64>) -> Rotation3<f64> {
 
 fn rotation_pose(r: Rotation3<f64>) -> Pose {
     Pose::from_parts(Translation3::identity(), r)
-}
-
-/// The links with an `<inertial>` element (urdf-rs reads a missing one as zero mass).
-fn links_with_inertial(root: &xml::Element) -> HashSet<String> {
-    let elements = |e: &xml::Element| -> Vec<xml::Element> {
-        e.children
-            .iter()
-            .filter_map(|c| match c {
-                xml::Xml::ElementNode(el) => Some(el.clone()),
-                _ => None,
-            })
-            .collect()
-    };
-    elements(root)
-        .into_iter()
-        .filter(|l| l.name == "link" && elements(l).iter().any(|c| c.name == "inertial"))
-        .filter_map(|l| l.get_attribute("name", None).map(str::to_string))
-        .collect()
 }
 
 /// The parsed file, indexed as a tree: links by name, the joint above each
@@ -528,14 +510,30 @@ fn parse(xml: &str, file: &Option<PathBuf>) -> Result<(urdf_rs::Robot, HashSet<S
     if xml.trim().is_empty() {
         return Err(xml_err("malformed XML: the file is empty".into()));
     }
-    check_urdf_xml(xml, file)?;
-    let root: xml::Element = xml.parse().map_err(|e| xml_err(format!("malformed XML: {e}")))?;
-    if root.name != "robot" {
-        return Err(xml_err(format!("the root element is <{}>, not <robot>", root.name)));
-    }
-    let has_inertial = links_with_inertial(&root);
-    let urdf = urdf_rs::read_from_string(xml).map_err(|e| xml_err(format!("not a valid URDF: {e}")))?;
-    Ok((urdf, has_inertial))
+    // One link or joint at a time, each read by urdf-rs from a document of its own under
+    // the file's root tag (its name and URDF version).
+    let read = |line: usize, doc: String| {
+        urdf_rs::read_from_string(&doc).map_err(|e| xml_err(format!("line {line}: not a valid URDF: {e}")))
+    };
+    let mut urdf: Option<urdf_rs::Robot> = None;
+    let scanned = scan_urdf_xml(xml, file, |line, root, element| {
+        let one = read(line, format!("{root}{element}</robot>"))?;
+        let all = urdf.get_or_insert_with(|| urdf_rs::Robot {
+            name: one.name.clone(),
+            version: one.version.clone(),
+            links: Vec::new(),
+            joints: Vec::new(),
+            materials: Vec::new(),
+        });
+        all.links.extend(one.links);
+        all.joints.extend(one.joints);
+        Ok(())
+    })?;
+    let urdf = match urdf {
+        Some(u) => u,
+        None => read(1, format!("{}</robot>", scanned.root))?,
+    };
+    Ok((urdf, scanned.has_inertial))
 }
 
 /// The reader's phases, in order.
