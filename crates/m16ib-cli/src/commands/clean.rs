@@ -10,12 +10,13 @@ use std::process::ExitCode;
 use m16ib_core::io::output::{clean_stale, Cleaned};
 use m16ib_core::{Error, Result};
 
-/// Subfolders deeper than this below a DIR are not visited (m16ib writes one level: `plots/`).
-const MAX_DEPTH: usize = 8;
+/// Levels of subfolders visited below a DIR: m16ib writes into DIR and `DIR/plots/`.
+const MAX_DEPTH: usize = 1;
 
 #[derive(Debug, Args)]
 pub struct CleanArgs {
-    /// Output folders to clean, with their subfolders (symbolic links are not followed).
+    /// Output folders to clean, with their subfolders such as `plots/` (one level; symbolic
+    /// links are not followed).
     /// Only m16ib's own leftovers of processes that are gone are touched.
     #[arg(value_name = "DIR", required = true)]
     pub dirs: Vec<PathBuf>,
