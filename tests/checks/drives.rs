@@ -302,7 +302,10 @@ fn the_drives_file_is_read_strictly_naming_key_joint_and_line() {
             vec!["`rotor_inertia_kgm2`: joint 6", "≥ 0"],
         ),
         (format!("{{{ok}, \"coulomb_nm\": [-1, 1, 1, 1, 1, 1]}}"), vec!["`coulomb_nm`: joint 1", "≥ 0"]),
-        (format!("{{{ok}, \"viscous_nms_per_rad\": [0, null, 0, 0, 0, 0]}}"), vec!["joint 2", "motor limits only"]),
+        (
+            format!("{{{ok}, \"viscous_nms_per_rad\": [0, null, 0, 0, 0, 0]}}"),
+            vec!["joint 2", "reducer's figures only"],
+        ),
         (format!("{{{ok}, \"peak_torque_nm\": [1, 1, 1, 0, 1, 1]}}"), vec!["`peak_torque_nm`: joint 4", "> 0"]),
         (format!("{{{ok}, \"max_speed_rpm\": [1, 1, 1, 1, \"fast\", 1]}}"), vec!["joint 5", "found `\"fast\"`"]),
         (format!("{{{ok},\n{ok}}}"), vec!["<input>:2:", "given twice", "first on line 1"]),

@@ -20,6 +20,7 @@ mod limits;
 mod payload;
 mod presets;
 mod readers;
+mod reducer;
 mod retime;
 mod robot_file;
 mod sample_rates;

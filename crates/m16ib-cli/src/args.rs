@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand};
+use m16ib_core::jobs::summary::{Service, DEFAULT_LIFE_TARGET_H};
 use m16ib_core::math::choice::Choice;
 
 /// Plan a FANUC M-16iB motion and report every joint motor's torque.
@@ -127,19 +128,38 @@ pub struct LimitsArgs {
     pub strict: bool,
 }
 
-/// `--drives` and `--dwell`, shared by `lift` and `dynamics`.
+/// `--drives`, `--dwell`, `--service` and `--life-target`, shared by `lift`, `dynamics`,
+/// `retime` and `sweep`.
 #[derive(Debug, Args)]
 pub struct DrivesArgs {
     /// JSON file of the six drive trains, motor side, SI (keys gear_ratio, efficiency,
     /// rotor_inertia_kgm2, viscous_nms_per_rad, coulomb_nm, rated_torque_nm, peak_torque_nm,
-    /// max_speed_rpm; six values each): adds each motor's torque and speed to the outputs and
-    /// sizes the motors (peak and RMS torque, speed) in the summary.
+    /// max_speed_rpm; reducer_type, reducer_rated_torque_nm, … for the reducers; six values
+    /// each): adds each motor's torque and speed to the outputs and sizes the motors (peak and
+    /// RMS torque, speed) and the reducers (life, limits) in the summary.
     #[arg(long, value_name = "FILE")]
     pub drives: Option<PathBuf>,
     /// With --drives: seconds spent holding the final pose after the motion, for the RMS
     /// torque of the duty cycle (the holding torque is computed at the final pose).
     #[arg(long, value_name = "S", default_value_t = 0.0, value_parser = finite_f64, allow_hyphen_values = true, requires = "drives")]
     pub dwell: f64,
+    /// With --drives holding reducer data: how the cell runs, HOURS_PER_DAY,DAYS_PER_YEAR
+    /// (e.g. 16,240; the motion and the dwell repeat back to back), for the reducers' lives in years.
+    #[arg(long, value_name = "H,D", value_parser = service, allow_hyphen_values = true, requires = "drives")]
+    pub service: Option<Service>,
+    /// With --drives holding reducer data: the life (h) below which a reducer is reported
+    /// (and --strict exits 3).
+    #[arg(long, value_name = "HOURS", default_value_t = DEFAULT_LIFE_TARGET_H, value_parser = finite_f64, allow_hyphen_values = true, requires = "drives")]
+    pub life_target: f64,
+}
+
+/// `--service HOURS_PER_DAY,DAYS_PER_YEAR`: hours in (0, 24], days in (0, 366].
+fn service(s: &str) -> Result<Service, String> {
+    let [h, d] = vector(s, "HOURS_PER_DAY,DAYS_PER_YEAR")?;
+    Service::new(h, d).map_err(|e| match e {
+        m16ib_core::Error::InvalidParameter { reason, .. } => format!("'{s}': {reason}"),
+        other => other.to_string(),
+    })
 }
 
 /// The straight-line task's sampling, start, direction and IK start guess (`lift` and `sweep`).

@@ -1,7 +1,7 @@
 //! The summary and the limits verdict `lift` and `dynamics` print: the limits
 //! (defaults, overridden by `--limits FILE`), the motors behind `--drives
-//! FILE`, every exceeded limit, and the exit code (3 under `--strict` when
-//! any is exceeded, else 0).
+//! FILE` (and their reducers), every exceeded limit and every reducer life below
+//! `--life-target`, and the exit code (3 under `--strict` when there is any, else 0).
 
 use std::process::ExitCode;
 
@@ -37,10 +37,11 @@ pub fn summarise(
     limits: &Limits,
     traj: Trajectory,
     drives: Option<&Drives>,
-    dwell: f64,
+    duty: &DrivesArgs,
     command: &str,
 ) -> Result<(Trajectory, Summary, String)> {
-    let (traj, summary) = Summary::judge(robot, limits, traj, drives, dwell)?;
+    let (traj, summary) = Summary::judge(robot, limits, traj, drives, duty.dwell)?;
+    let summary = summary.with_reducer_duty(duty.service, duty.life_target)?;
     let json = summary_json::to_json_string(&summary, robot, command)?;
     Ok((traj, summary, json))
 }
@@ -64,9 +65,15 @@ pub fn report(args: &LimitsArgs, limits: &Limits, summary: &Summary) -> ExitCode
     };
     let none = if unchecked.is_empty() { String::new() } else { format!("; no {} limits", unchecked.join(" or ")) };
     let motors = summary.motors.as_ref().map_or(&[][..], |m| &m.exceeded[..]);
-    let count = summary.exceeded.len() + motors.len();
+    let reducers = summary.reducers.as_ref().map_or(&[][..], |r| &r.exceeded[..]);
+    let short = summary.reducers.as_ref().map(|r| (r.short_lives(), r.life_target_h));
+    let count = summary.exceeded.len() + motors.len() + reducers.len();
     let exceeded = if count == 0 { "none".to_string() } else { count.to_string() };
-    let drives = if summary.motors.is_some() { ", and the motors' torque and speed limits" } else { "" };
+    let drives = match (summary.motors.is_some(), summary.reducers.is_some()) {
+        (true, true) => ", the motors' torque and speed limits, and the reducers' limits and lives",
+        (true, false) => ", and the motors' torque and speed limits",
+        _ => "",
+    };
     say!("limits ({source}): {exceeded} exceeded; checked {}{none}{drives}", checked.join(", "));
     for v in &summary.exceeded {
         say!("  exceeded: {v}");
@@ -74,8 +81,23 @@ pub fn report(args: &LimitsArgs, limits: &Limits, summary: &Summary) -> ExitCode
     for m in motors {
         say!("  exceeded: {m}");
     }
-    if args.strict && count > 0 {
-        eprintln!("error: {count} limit(s) exceeded (--strict)");
+    for r in reducers {
+        say!("  exceeded: {r}");
+    }
+    let mut short_lives = 0;
+    if let Some((short, target)) = &short {
+        for (joint, life) in short {
+            say!("  below the life target ({target} h): reducer {joint}, {life:.4e} h");
+        }
+        short_lives = short.len();
+    }
+    if args.strict && count + short_lives > 0 {
+        let lives = if short_lives > 0 {
+            format!(", {short_lives} reducer life/lives below the target")
+        } else {
+            String::new()
+        };
+        eprintln!("error: {count} limit(s) exceeded{lives} (--strict)");
         ExitCode::from(LIMIT_EXCEEDED)
     } else {
         ExitCode::SUCCESS

@@ -47,7 +47,7 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     refuse_overwriting_input(&a.trj, &a.out.join(&target_name))?;
     let input = read_trajectory(&a.trj)?;
     let traj = dynamics(&robot, &input, a.rates)?;
-    let (traj, summary, json) = verdict::summarise(&robot, &limits, traj, drives.as_ref(), a.drives.dwell, "dynamics")?;
+    let (traj, summary, json) = verdict::summarise(&robot, &limits, traj, drives.as_ref(), &a.drives, "dynamics")?;
     let computed = started.elapsed();
 
     let files = vec![

@@ -155,7 +155,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     } else {
         lift(&robot, &spec)?
     };
-    let (traj, summary, json) = verdict::summarise(&robot, &limits, traj, drives.as_ref(), a.drives.dwell, "lift")?;
+    let (traj, summary, json) = verdict::summarise(&robot, &limits, traj, drives.as_ref(), &a.drives, "lift")?;
     let computed = started.elapsed();
 
     let files = vec![

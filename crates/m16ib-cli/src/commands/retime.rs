@@ -52,7 +52,7 @@ pub fn run(a: &RetimeArgs) -> Result<ExitCode> {
     let spec = RetimeSpec { grid: a.grid, dt: a.dt.unwrap_or(input.dt) };
     let r = retime(&robot, &input, &limits, drives.as_ref(), &spec)?;
     let duration = r.profile.duration() * r.slowdown;
-    let (traj, summary, json) = verdict::summarise(&robot, &limits, r.traj, drives.as_ref(), a.drives.dwell, "retime")?;
+    let (traj, summary, json) = verdict::summarise(&robot, &limits, r.traj, drives.as_ref(), &a.drives, "retime")?;
     let computed = started.elapsed();
 
     let extra = if a.visuals.no_plots {

@@ -226,3 +226,75 @@ fn with_drives_the_mcap_has_a_motors_channel_with_the_csv_s_figures() {
     let summary = mcap::Summary::read(&log).unwrap().unwrap();
     assert!(summary.channels.values().all(|c| c.topic != "/motors"));
 }
+
+#[test]
+fn the_reducers_lives_are_printed_written_and_judged_against_the_target() {
+    let dir = scratch!("reducers");
+    let out = dir.join("out");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["lift", "--drives", EXAMPLE, "--dwell", "5", "--no-mcap", "--no-plots", "--out", s(&out)];
+        args.extend(extra);
+        m16ib(&args)
+    };
+    let o = run(&["--service", "16,240"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("years at 16 h/day, 240 days/year") && stdout.contains("(the joint does not move)"),
+        "{stdout}"
+    );
+    let summary = json(&out.join("lift.summary.json"));
+    let r = &summary["reducers"];
+    assert_eq!((r["dwell_s"].as_f64(), r["life_target_h"].as_f64()), (Some(5.0), Some(20_000.0)));
+    let j2 = &r["joints"][1];
+    // Years from hours: 16 h a day, 240 days, of which the motion's 10 of 15 s count (RV).
+    let (h, y) = (j2["life_h"].as_f64().unwrap(), j2["life_years"].as_f64().unwrap());
+    assert!((y - h / (16.0 * 240.0 * (10.0 / 15.0))).abs() < 1e-9 * y, "{h} {y}");
+    assert_eq!(r["joints"][0]["life_reason"], "the joint does not move");
+    // A target above a life: listed, not a limit (within_limits holds), and --strict exits 3.
+    let target = format!("{}", 2.0 * h);
+    let o = run(&["--life-target", &target, "--strict"]);
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("below the life target"));
+    let summary = json(&out.join("lift.summary.json"));
+    assert_eq!(summary["within_limits"], true);
+    assert_eq!(summary["reducers"]["below_target"][0]["joint"], 2);
+    // A reducer limit exceeded is a limit: a peak torque of joint 2 below the lift's peak.
+    let mut drives: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(EXAMPLE).unwrap()).unwrap();
+    drives["reducer_peak_torque_nm"][1] = 100.0.into();
+    let tight = dir.join("tight.json");
+    std::fs::write(&tight, drives.to_string()).unwrap();
+    let o = m16ib(&["lift", "--drives", s(&tight), "--no-mcap", "--no-plots", "--out", s(&out), "--strict"]);
+    assert_eq!(o.status.code(), Some(3));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("exceeded: reducer 2 peak torque"));
+    let summary = json(&out.join("lift.summary.json"));
+    assert_eq!(summary["within_limits"], false);
+    assert_eq!(summary["reducers"]["exceeded"][0]["quantity"], "reducer_peak_torque");
+}
+
+#[test]
+fn bad_service_and_life_target_are_refused_by_flag_and_nothing_is_written() {
+    let dir = scratch!("reducer_flags");
+    let out = dir.join("out");
+    for (flag, value, needle) in [
+        ("--service", "25,400", "hours per day"),
+        ("--service", "16,400", "days per year"),
+        ("--service", "16", "HOURS_PER_DAY,DAYS_PER_YEAR"),
+        ("--service", "NaN,240", "not a finite number"),
+        ("--service", "-1,240", "hours per day"),
+        ("--life-target", "0", "life-target"),
+        ("--life-target", "-5", "life-target"),
+        ("--life-target", "1e400", "not a finite number"),
+        ("--life-target", "many", "not a number"),
+    ] {
+        let o = m16ib(&["lift", "--drives", EXAMPLE, flag, value, "--no-mcap", "--no-plots", "--out", s(&out)]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {err}");
+        assert!(err.contains(flag.trim_start_matches('-')) && err.contains(needle), "{flag} {value}: {err}");
+        assert!(!out.exists(), "{flag} {value} wrote {}", out.display());
+    }
+    // Without --drives there are no reducers to judge.
+    let o = m16ib(&["lift", "--service", "16,240", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--drives"));
+}

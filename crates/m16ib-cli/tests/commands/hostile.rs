@@ -192,22 +192,35 @@ fn an_input_whose_stem_fills_a_file_name_still_gets_its_outputs() {
     assert!(names.iter().all(|n| n == "plots" || (n.len() <= 255 && n.starts_with(&"a".repeat(150)))), "{names:?}");
 }
 
-/// The peak resident memory (bytes) and exit code of `m16ib args`, from the kernel's
-/// accounting of that one child (`wait4`), not of this test process.
+/// The peak resident memory (bytes) and exit code of `m16ib args`: the high-water mark
+/// `VmHWM` of the process's own memory, read from `/proc/PID/status` while it runs (the
+/// kernel's `ru_maxrss` of a child would count this test process's memory too: a spawned
+/// child starts as a copy of it). A high-water mark never falls, so the last reading
+/// before the exit holds the peak of everything before it.
 #[cfg(target_os = "linux")]
-#[allow(clippy::zombie_processes, reason = "the child is reaped by wait4, which also gives its usage")]
 fn peak_memory(args: &[&str]) -> (u64, i32) {
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_m16ib"))
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_m16ib"))
         .args(args)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
-    // SAFETY: the pointers are to live locals; the child is this process's own.
-    let pid = unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut usage) };
-    assert_eq!(pid, child.id() as libc::pid_t);
-    (usage.ru_maxrss as u64 * 1024, libc::WEXITSTATUS(status))
+    let proc = Path::new("/proc").join(child.id().to_string());
+    let mut peak = 0u64;
+    loop {
+        // Only once it runs m16ib (before the exec the process is still this one).
+        let ours = std::fs::read(proc.join("cmdline")).is_ok_and(|c| c.split(|b| *b == 0).any(|a| a == b"--show"));
+        if let (true, Ok(status)) = (ours, std::fs::read_to_string(proc.join("status"))) {
+            let kb =
+                status.lines().find_map(|l| l.strip_prefix("VmHWM:")?.trim().strip_suffix("kB")?.trim().parse().ok());
+            peak = peak.max(kb.unwrap_or(0) * 1024);
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            assert!(peak > 0, "no reading of {args:?}'s memory");
+            return (peak, status.code().unwrap_or(-1));
+        }
+        std::thread::sleep(std::time::Duration::from_micros(100));
+    }
 }
 
 #[cfg(target_os = "linux")]

@@ -1,7 +1,7 @@
 //! What the motors must deliver, and what torques do: the report's outward and
 //! inward recursion (the reference), its fast form, the mass matrix, h and g,
-//! forward dynamics two ways, many states on every core, and the motors behind
-//! their gearboxes.
+//! forward dynamics two ways, many states on every core, the motors behind
+//! their gearboxes, and the reducers' life under the load.
 
 pub mod aba;
 pub mod batch;
@@ -9,6 +9,7 @@ pub mod crba;
 pub mod fd_cholesky;
 pub mod motor;
 pub mod nonlinear_effects;
+pub mod reducer;
 pub mod rnea;
 pub(crate) mod rnea_fast;
 

@@ -1,6 +1,7 @@
 //! The JSON files of per-joint figures (the limits and the drives files): one
 //! object whose keys each hold six entries, joint 1 first, each a number or
-//! `null`; a `comment` key holds any JSON value and is ignored.
+//! `null` (or, for a key of words such as `reducer_type`, one of its words or
+//! `null`); a `comment` key holds any JSON value and is ignored.
 //!
 //! [`parse_table`] reads such text strictly: the object must be the whole
 //! file, every key one of the expected ones and given once (a repeated key
@@ -24,7 +25,7 @@ pub struct Entry {
     pub key: &'static str,
     /// The line of the key's array.
     pub line: usize,
-    /// Joints 1 … 6; `None` for `null`.
+    /// Joints 1 … 6; `None` for `null`. For a key of words, the word's index in its list.
     pub values: [Option<f64>; NJ],
     /// The line of each entry.
     pub lines: [usize; NJ],
@@ -91,6 +92,26 @@ fn json_message(e: &serde_json::Error) -> String {
 /// assert!(parse_table("{\"a\": [1, 2, 3, 4, 5, 6], \"a\": [1, 2, 3, 4, 5, 6]}", "test", &["a"]).is_err());
 /// ```
 pub fn parse_table(text: &str, what: &str, keys: &[&'static str]) -> Result<Vec<Entry>> {
+    parse_table_with_words(text, what, keys, &[])
+}
+
+/// [`parse_table`] where the keys listed in `words` hold words instead of numbers: each
+/// entry one of the key's words (a JSON string) or `null`, read as the word's index.
+///
+/// ```
+/// use m16ib_core::io::json_table::parse_table_with_words;
+/// let words: &[(&str, &[&str])] = &[("kind", &["rv", "harmonic"])];
+/// let rows = parse_table_with_words(r#"{"kind": ["rv", "rv", "harmonic", null, "rv", "rv"]}"#, "test", &["kind"], words).unwrap();
+/// assert_eq!(rows[0].values[2..4], [Some(1.0), None]);
+/// let e = parse_table_with_words(r#"{"kind": ["rv", "rv", "cyclo", null, "rv", "rv"]}"#, "test", &["kind"], words);
+/// assert!(e.unwrap_err().to_string().contains("joint 3"));
+/// ```
+pub fn parse_table_with_words(
+    text: &str,
+    what: &str,
+    keys: &[&'static str],
+    words: &[(&str, &[&str])],
+) -> Result<Vec<Entry>> {
     let entries: Entries = serde_json::from_str(text)
         .map_err(|e| Error::parse(e.line().max(1), format!("not a {what} file: {}", json_message(&e))))?;
     let mut rows: Vec<Entry> = Vec::new();
@@ -123,10 +144,22 @@ pub fn parse_table(text: &str, what: &str, keys: &[&'static str]) -> Result<Vec<
             return Err(bad(line, format!("expected {NJ} entries (joints 1…6), found {}", items.len())));
         }
         let mut row = Entry { key: name, line, values: [None; NJ], lines: [line; NJ] };
+        let choices = words.iter().find(|(k, _)| *k == name).map(|(_, w)| *w);
         for (j, item) in items.iter().enumerate() {
             let s = item.get();
             row.lines[j] = line_of(text, offset_in(text, s));
             if s == "null" {
+                continue;
+            }
+            if let Some(choices) = choices {
+                let word: Option<String> = serde_json::from_str(s).ok();
+                match word.and_then(|w| choices.iter().position(|c| *c == w)) {
+                    Some(k) => row.values[j] = Some(k as f64),
+                    None => {
+                        return Err(row
+                            .error(j, format!("expected one of \"{}\" or null, found `{s}`", choices.join("\", \""))))
+                    }
+                }
                 continue;
             }
             match s.parse::<f64>() {

@@ -10,12 +10,18 @@
 //! trapezoid rule over the samples; the holding torque is computed at the
 //! final pose at rest (θ̇ = θ̈ = 0: the gravity torques g(θ_N) through the
 //! gearbox, [`crate::dynamics::motor`]), not taken from the last sample.
+//!
+//! With reducer figures in the drives ([`Reducers`]), per reducer: its average
+//! load, speeds, rated life (in hours, and in years of a service pattern) and its
+//! checks ([`crate::dynamics::reducer`]), every check beyond its limit, and every
+//! life below the target.
 
 use std::fmt;
 
 use nalgebra::Vector6;
 
 use crate::dynamics::motor::motor_torques;
+use crate::dynamics::reducer::{reducer_loads, ReducerCheck, ReducerLoad};
 use crate::jobs::limits::{check_limits, Limits, MotorQuantity, Violation};
 use crate::math::consts::NJ;
 use crate::math::error::{Error, Result};
@@ -62,6 +68,105 @@ pub struct Summary {
     pub ik_iterations: Option<usize>,
     /// The motor figures, with drives ([`Summary::with_motors`]).
     pub motors: Option<Motors>,
+    /// The reducer figures, with drives that have reducer data.
+    pub reducers: Option<Reducers>,
+}
+
+/// How the cell runs: the cycle repeats back to back for so many hours a day, days a year.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Service {
+    /// Hours of operation per day, in (0, 24].
+    pub hours_per_day: f64,
+    /// Days of operation per year, in (0, 366].
+    pub days_per_year: f64,
+}
+
+impl Service {
+    /// The pattern, checked: hours in (0, 24], days in (0, 366]; the error names `--service`.
+    pub fn new(hours_per_day: f64, days_per_year: f64) -> Result<Service> {
+        if !(hours_per_day > 0.0 && hours_per_day <= 24.0) {
+            return Err(Error::invalid("service", hours_per_day, "hours per day must lie in (0, 24]"));
+        }
+        if !(days_per_year > 0.0 && days_per_year <= 366.0) {
+            return Err(Error::invalid("service", days_per_year, "days per year must lie in (0, 366]"));
+        }
+        Ok(Service { hours_per_day, days_per_year })
+    }
+}
+
+/// The default life target (h): 20 000 hours, a common design life of an arm's reducers.
+pub const DEFAULT_LIFE_TARGET_H: f64 = 20_000.0;
+
+/// A reducer check beyond its limit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReducerExceeded {
+    /// Joint 1 … 6.
+    pub joint: usize,
+    /// The check (value above limit).
+    pub check: ReducerCheck,
+}
+
+impl fmt::Display for ReducerExceeded {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let c = &self.check;
+        let (unit, k) = if c.quantity.is_speed() { ("rpm", 60.0 / std::f64::consts::TAU) } else { ("N·m", 1.0) };
+        let what = c.quantity.name().trim_start_matches("reducer_").replace('_', " ");
+        write!(f, "reducer {} {what}: {:.4} {unit}, limit {:.4} {unit}", self.joint, c.value * k, c.limit * k)
+    }
+}
+
+/// The reducer figures of a trajectory (see the module doc).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reducers {
+    /// The pause after each motion (s).
+    pub dwell: f64,
+    /// How the cell runs, for the lives in years.
+    pub service: Option<Service>,
+    /// The life below which a reducer is reported (h).
+    pub life_target_h: f64,
+    /// Reducers 1…6.
+    pub joints: [ReducerLoad; NJ],
+    /// Every check beyond its limit, by joint then check.
+    pub exceeded: Vec<ReducerExceeded>,
+}
+
+impl Reducers {
+    /// The figures of `traj` (θ̇ and τ) for `drives`' reducers, the motion then `dwell` s at
+    /// rest; `None` when no joint has reducer figures.
+    pub fn new(drives: &Drives, traj: &Trajectory, dwell: f64) -> Option<Reducers> {
+        if !drives.reducer.iter().any(|r| r.is_given()) {
+            return None;
+        }
+        let joints = reducer_loads(drives, &traj.t, &traj.qd, &traj.tau, dwell);
+        let exceeded = joints
+            .iter()
+            .enumerate()
+            .flat_map(|(i, j)| {
+                j.checks
+                    .iter()
+                    .flatten()
+                    .filter(|c| c.value > c.limit)
+                    .map(move |&check| ReducerExceeded { joint: i + 1, check })
+            })
+            .collect();
+        Some(Reducers { dwell, service: None, life_target_h: DEFAULT_LIFE_TARGET_H, joints, exceeded })
+    }
+
+    /// Joint `i`'s (0-based) life in years of [`Reducers::service`]: the life in hours over
+    /// the hours a year of the share of operation the life counts.
+    pub fn life_years(&self, i: usize) -> Option<f64> {
+        let (s, j) = (self.service?, &self.joints[i]);
+        Some(j.life_h? / (s.hours_per_day * s.days_per_year * j.counted_share))
+    }
+
+    /// The joints (1 … 6) whose life is below [`Reducers::life_target_h`], with that life.
+    pub fn short_lives(&self) -> Vec<(usize, f64)> {
+        self.joints
+            .iter()
+            .enumerate()
+            .filter_map(|(i, j)| j.life_h.filter(|&l| l < self.life_target_h).map(|l| (i + 1, l)))
+            .collect()
+    }
 }
 
 /// A motor figure beyond its limit.
@@ -240,6 +345,7 @@ impl Summary {
             exceeded: check_limits(limits, traj),
             ik_iterations: traj.ik_iterations.iter().max().copied(),
             motors: None,
+            reducers: None,
         }
     }
 
@@ -253,11 +359,12 @@ impl Summary {
         drives: Option<&Drives>,
         dwell: f64,
     ) -> Result<Summary> {
-        let summary = Summary::with_limits(limits, traj);
-        match drives {
-            Some(d) => Ok(summary.with_motors(Motors::new(robot, d, traj, dwell)?)),
-            None => Ok(summary),
+        let mut summary = Summary::with_limits(limits, traj);
+        if let Some(d) = drives {
+            summary = summary.with_motors(Motors::new(robot, d, traj, dwell)?);
+            summary.reducers = Reducers::new(d, traj, dwell);
         }
+        Ok(summary)
     }
 
     /// `traj` with its motor columns when there are `drives` ([`Trajectory::with_motors`]), and
@@ -283,10 +390,26 @@ impl Summary {
         self
     }
 
+    /// The same summary with the reducers' lives judged against `service` and `life_target_h`
+    /// (h, > 0: [`DEFAULT_LIFE_TARGET_H`] unless given); no change without reducer figures.
+    pub fn with_reducer_duty(mut self, service: Option<Service>, life_target_h: f64) -> Result<Summary> {
+        if !(life_target_h > 0.0 && life_target_h.is_finite()) {
+            return Err(Error::invalid("life-target", life_target_h, "must be a number of hours > 0"));
+        }
+        if let Some(r) = &mut self.reducers {
+            r.service = service;
+            r.life_target_h = life_target_h;
+        }
+        Ok(self)
+    }
+
     /// True when no limit is exceeded: no joint limit ([`Summary::exceeded`]),
-    /// no motor limit.
+    /// no motor limit, no reducer limit. A reducer life below its target is a
+    /// judgement of its own ([`Reducers::short_lives`]), not a limit.
     pub fn within_limits(&self) -> bool {
-        self.exceeded.is_empty() && self.motors.as_ref().is_none_or(|m| m.exceeded.is_empty())
+        self.exceeded.is_empty()
+            && self.motors.as_ref().is_none_or(|m| m.exceeded.is_empty())
+            && self.reducers.as_ref().is_none_or(|r| r.exceeded.is_empty())
     }
 }
 
@@ -312,6 +435,53 @@ impl fmt::Display for Summary {
         }
         if let Some(m) = &self.motors {
             write!(f, "{m}")?;
+        }
+        if let Some(r) = &self.reducers {
+            write!(f, "{r}")?;
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for Reducers {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let rpm = 60.0 / std::f64::consts::TAU;
+        let or = |x: Option<f64>, w: usize, p: usize| x.map_or(format!("{:>w$}", "-"), |v| format!("{v:w$.p$}"));
+        let years = match self.service {
+            Some(s) => format!("years at {} h/day, {} days/year", s.hours_per_day, s.days_per_year),
+            None => "years: --service H,D".to_string(),
+        };
+        writeln!(f, "reducer type      mean |tau|  mean out   mean in       life      life   binding check    use   (dwell {} s, target {} h)", self.dwell, self.life_target_h)?;
+        writeln!(f, "                    (N·m)     (rpm)     (rpm)        (h)     ({years})")?;
+        for (i, j) in self.joints.iter().enumerate() {
+            let kind = j.kind.map_or("-", |k| k.name());
+            let binding = j.checks.iter().flatten().max_by(|a, b| a.utilisation().total_cmp(&b.utilisation()));
+            let (check, usage) = binding.map_or(("-".to_string(), "-".to_string()), |c| {
+                (
+                    c.quantity.name().trim_start_matches("reducer_").to_string(),
+                    format!("{:.1}%", 100.0 * c.utilisation()),
+                )
+            });
+            // Hours and years as read off a catalogue: plain up to 10⁵, else in e-notation.
+            let big = |x: Option<f64>| match x {
+                Some(v) if v < 1e5 => format!("{v:.1}"),
+                Some(v) => format!("{v:.3e}"),
+                None => "-".to_string(),
+            };
+            writeln!(
+                f,
+                "  {}   {:9} {} {} {} {:>10} {:>9} {:>20} {:>7}{}",
+                i + 1,
+                kind,
+                or(j.mean_torque, 10, 3),
+                or(j.mean_output_speed.map(|w| w * rpm), 9, 3),
+                or(j.mean_input_speed.map(|w| w * rpm), 9, 1),
+                big(j.life_h),
+                big(self.life_years(i)),
+                check,
+                usage,
+                j.life_reason.filter(|_| j.kind.is_some()).map_or(String::new(), |r| format!("  ({r})")),
+            )?;
         }
         Ok(())
     }

@@ -10,7 +10,7 @@
 //!   "robot": "fanuc_m16ib",                 the robot's name
 //!   "points": 251, "duration_s": 10.0, "dt_s": 0.04,
 //!   "ik_iterations_max": 4,                 null: not made by IK
-//!   "within_limits": true,                  no joint or motor limit exceeded
+//!   "within_limits": true,                  no joint, motor or reducer limit exceeded
 //!   "joints": [                             joints 1 … 6
 //!     { "joint": 1, "name": "joint_1",
 //!       "peak_torque_nm": …, "peak_torque_t_s": …,          largest |τ| and when
@@ -38,6 +38,25 @@
 //!       { "joint": 1, "quantity": "motor_rms_torque",  motor_peak_torque | motor_rms_torque | motor_speed
 //!         "value": …, "limit": …, "unit": "N·m",      N·m or rpm
 //!         "t_s": … | null }, … ] },
+//!   "reducers": null | {                    with reducer figures in the drives (dynamics::reducer)
+//!     "dwell_s": …, "life_target_h": …,
+//!     "service": null | { "hours_per_day": …, "days_per_year": … },
+//!     "joints": [
+//!       { "joint": 1, "type": "rv" | "harmonic" | null,
+//!         "mean_torque_nm": … | null,        T_m (RV, exponent 10/3) or T_av (harmonic, 3); null: no type, or not moving
+//!         "mean_output_speed_rpm": … | null, N_m = ∫|θ̇|dt / T (RV) or n_av = ∫|θ̇|dt / (T + dwell) (harmonic)
+//!         "mean_input_speed_rpm": … | null,  N times it (N the gear ratio)
+//!         "peak_torque_nm": …, "peak_input_speed_rpm": …,
+//!         "life_h": … | null,                K·(N_0/N_m)·(T_0/T_m)^(10/3) or L_n·(n_N/n_in)·(T_N/T_av)³
+//!         "life_years": … | null,            life_h / (hours a day · days a year · the counted share)
+//!         "life_reason": null | "…",         why life_h is null
+//!         "counted_share": …,                of each hour of operation, the share the life counts (RV: T/(T + dwell))
+//!         "checks": [ { "quantity": "reducer_peak_torque", … | reducer_momentary_torque |
+//!                       reducer_average_torque | reducer_peak_input_speed | reducer_average_input_speed
+//!                       "value": …, "limit": …, "unit": "N·m" | "rpm", "use_percent": … }, … ] },
+//!       … ],
+//!     "exceeded": [ { "joint": …, "quantity": …, "value": …, "limit": …, "unit": … }, … ],
+//!     "below_target": [ { "joint": …, "life_h": … }, … ] },   lives below life_target_h (not limits: within_limits ignores them)
 //!   "warnings": [ "link 'link_2': inertia violates I_xx + I_yy ≥ I_zz: …", … ]
 //!                                           every body whose inertia no real body has (Robot::inertia_violations)
 //! }
@@ -45,8 +64,9 @@
 
 use serde_json::{json, Value};
 
+use crate::dynamics::reducer::ReducerCheck;
 use crate::jobs::limits::{MotorQuantity, Quantity};
-use crate::jobs::summary::{Motors, Summary};
+use crate::jobs::summary::{Motors, Reducers, Summary};
 use crate::math::error::{Error, Result};
 use crate::model::robot::Robot;
 
@@ -117,6 +137,56 @@ fn motors_json(m: &Motors) -> Result<Value> {
     Ok(json!({ "dwell_s": m.dwell, "joints": joints, "exceeded": exceeded }))
 }
 
+fn reducer_check_json(c: &ReducerCheck) -> Value {
+    let (unit, k) = if c.quantity.is_speed() { ("rpm", RPM) } else { ("N·m", 1.0) };
+    json!({
+        "quantity": c.quantity.name(),
+        "value": c.value * k,
+        "limit": c.limit * k,
+        "unit": unit,
+        "use_percent": opt(Some(100.0 * c.utilisation())),
+    })
+}
+
+fn reducers_json(r: &Reducers) -> Result<Value> {
+    let mut joints = Vec::new();
+    for (i, j) in r.joints.iter().enumerate() {
+        let w = |what: &str| format!("reducer {} {what}", i + 1);
+        joints.push(json!({
+            "joint": i + 1,
+            "type": j.kind.map(|k| k.name()),
+            "mean_torque_nm": opt(j.mean_torque),
+            "mean_output_speed_rpm": opt(j.mean_output_speed.map(|v| v * RPM)),
+            "mean_input_speed_rpm": opt(j.mean_input_speed.map(|v| v * RPM)),
+            "peak_torque_nm": num(j.peak_torque, &w("peak torque"))?,
+            "peak_input_speed_rpm": num(j.peak_input_speed * RPM, &w("peak input speed"))?,
+            "life_h": opt(j.life_h),
+            "life_years": opt(r.life_years(i)),
+            "life_reason": j.life_reason,
+            "counted_share": num(j.counted_share, &w("counted share"))?,
+            "checks": j.checks.iter().flatten().map(reducer_check_json).collect::<Vec<_>>(),
+        }));
+    }
+    let exceeded: Vec<Value> = r
+        .exceeded
+        .iter()
+        .map(|e| {
+            let mut v = reducer_check_json(&e.check);
+            v["joint"] = e.joint.into();
+            v
+        })
+        .collect();
+    let below: Vec<Value> = r.short_lives().iter().map(|(j, l)| json!({ "joint": j, "life_h": l })).collect();
+    Ok(json!({
+        "dwell_s": r.dwell,
+        "life_target_h": r.life_target_h,
+        "service": r.service.map(|s| json!({ "hours_per_day": s.hours_per_day, "days_per_year": s.days_per_year })),
+        "joints": joints,
+        "exceeded": exceeded,
+        "below_target": below,
+    }))
+}
+
 /// The JSON text of `summary` (see the module doc), written by `command` for `robot`.
 /// Fails, writing nothing, when a figure is not finite.
 pub fn to_json_string(summary: &Summary, robot: &Robot, command: &str) -> Result<String> {
@@ -166,6 +236,7 @@ pub fn to_json_string(summary: &Summary, robot: &Robot, command: &str) -> Result
         "joints": joints,
         "exceeded": exceeded,
         "motors": summary.motors.as_ref().map(motors_json).transpose()?,
+        "reducers": summary.reducers.as_ref().map(reducers_json).transpose()?,
         "warnings": robot.inertia_violations().iter().map(ToString::to_string).collect::<Vec<_>>(),
     });
     let mut text = serde_json::to_string_pretty(&doc)
