@@ -145,3 +145,70 @@ def test_simulate_with_drives_keeps_the_plan(drives):
     assert np.abs(sim.err).max() < 1e-6
     plan = m16ib.lift()
     np.testing.assert_allclose(sim.tau, plan.tau + np.asarray(drives.armature) * plan.qdd, atol=1e-2)
+
+
+def numpy_reducer_lives(d, traj, dwell):
+    """Each reducer's life (h) in numpy from the trajectory's arrays: Nabtesco's RV formula
+    K·(N_0/N_m)·(T_0/T_m)^(10/3) and Harmonic Drive's L_n·(n_N/n_in)·(T_N/T_av)³ (docs/motor-sizing.md),
+    the integrals by numpy's trapezoid rule; None where the joint does not move."""
+    t, lives = np.arange(len(traj.q)) * traj.dt, []
+    rpm = 2 * np.pi / 60
+    for i in range(6):
+        n = np.abs(traj.qd[:, i])
+        n[d.gear_ratio[i] * n <= 1e-9] = 0.0
+        torque = np.abs(traj.tau[:, i])
+        travel = np.trapezoid(n, t)
+        if travel == 0.0:
+            lives.append(None)
+            continue
+        p = 10 / 3 if d.reducer_type[i] == "rv" else 3.0
+        tm = (np.trapezoid(n * torque**p, t) / travel) ** (1 / p)
+        rated_speed = d.reducer_rated_speed_rpm[i] * rpm
+        if d.reducer_type[i] == "rv":
+            life = d.reducer_rated_life_h[i] * rated_speed / (travel / t[-1]) * (d.reducer_rated_torque_nm[i] / tm) ** p
+        else:
+            n_in = d.gear_ratio[i] * travel / (t[-1] + dwell)
+            life = d.reducer_rated_life_h[i] * rated_speed / n_in * (d.reducer_rated_torque_nm[i] / tm) ** 3
+        lives.append(life)
+    return lives
+
+
+def test_reducer_lives_agree_with_numpy_and_the_cli(drives, tmp_path):
+    assert drives.reducer_type == ["rv", "rv", "rv", "harmonic", "harmonic", "harmonic"]
+    data = json.loads(EXAMPLE.read_text())
+    np.testing.assert_allclose(drives.reducer_rated_speed_rpm, data["reducer_rated_speed_rpm"], rtol=1e-15)
+    assert drives.reducer_average_torque_nm == data["reducer_average_torque_nm"]
+    traj = m16ib.lift(drives=drives)
+    d = traj.summary_dict(dwell=5.0, service=(16, 240))
+    r = d["reducers"]
+    for i, life in enumerate(numpy_reducer_lives(drives, traj, 5.0)):
+        got = r["joints"][i]["life_h"]
+        if life is None:
+            assert got is None and r["joints"][i]["life_reason"] == "the joint does not move"
+        else:
+            assert got == pytest.approx(life, rel=1e-9), i
+    run_cli("lift", "--drives", EXAMPLE, "--dwell", "5", "--service", "16,240", "--no-mcap", "--no-plots", "--out", tmp_path)
+    cli = json.loads((tmp_path / "lift.summary.json").read_text())
+    assert r == cli["reducers"]
+    assert "years at 16" in traj.summary(dwell=5.0, service=(16, 240))
+    with pytest.raises(ValueError, match="service"):
+        traj.summary_dict(service=(25, 240))
+    with pytest.raises(ValueError, match="life-target"):
+        traj.summary_dict(life_target=0.0)
+    assert m16ib.lift(drives=m16ib.Drives([100] * 6)).summary_dict()["reducers"] is None
+
+
+@pytest.mark.parametrize(
+    "kwargs, needles",
+    [
+        (dict(reducer_type=["rv"] * 5 + ["cyclo"]), ["reducer_type", "joint 6"]),
+        (dict(reducer_type="rvrvrv"), ["reducer_type"]),
+        (dict(reducer_type=["rv"] + [None] * 5), ["reducer_rated_torque_nm", "joint 1", "all four"]),
+        (dict(reducer_peak_torque_nm=[1, 1, 0, 1, 1, 1]), ["reducer_peak_torque_nm", "joint 3"]),
+        (dict(reducer_rated_life_h=[1, 1, 1, 1, 1, float("inf")]), ["reducer_rated_life_h"]),
+    ],
+)
+def test_bad_reducer_figures_raise_value_error_naming_key_and_joint(kwargs, needles):
+    with pytest.raises(ValueError) as e:
+        m16ib.Drives([100] * 6, **kwargs)
+    assert_names(e, *needles)

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use m16ib_core::jobs::dynamics::{read_trajectory, SampleRates};
 use m16ib_core::jobs::limits::Limits;
 use m16ib_core::jobs::simulate::{Gains, SimOptions, DEFAULT_BANDWIDTH_HZ, DEFAULT_SUBSTEPS};
-use m16ib_core::jobs::summary::Summary;
+use m16ib_core::jobs::summary::{Service, Summary, DEFAULT_LIFE_TARGET_H};
 use m16ib_core::jobs::summary_json;
 use m16ib_core::model::drives::Drives;
 use m16ib_core::NJ;
@@ -147,11 +147,15 @@ impl PyTrajectory {
         Ok(out)
     }
 
-    /// The summary against the robot's limits, with the motors' figures when
-    /// there are drives (`dwell` seconds at the final pose).
-    fn summarise(&self, what: &str, dwell: f64) -> PyResult<Summary> {
+    /// The summary against the robot's limits, with the motors' and reducers' figures when
+    /// there are drives (`dwell` seconds at the final pose, the cell running `service`
+    /// (hours a day, days a year), lives judged against `life_target` hours).
+    fn summarise(&self, what: &str, dwell: f64, service: Option<(f64, f64)>, life_target: f64) -> PyResult<Summary> {
         let robot = self.planned(what)?;
-        Summary::of(robot, &Limits::from_robot(robot), &self.traj, self.drives.as_ref(), dwell).map_err(core_error)
+        let service = service.map(|(h, d)| Service::new(h, d)).transpose().map_err(core_error)?;
+        Summary::of(robot, &Limits::from_robot(robot), &self.traj, self.drives.as_ref(), dwell)
+            .and_then(|s| s.with_reducer_duty(service, life_target))
+            .map_err(core_error)
     }
 
     /// The model, when the trajectory has rates, accelerations and torques
@@ -333,16 +337,24 @@ impl PyTrajectory {
     /// per motor the peak and RMS torque (over the motion, and over the duty
     /// cycle of the motion and `dwell` seconds holding the final pose) and the
     /// peak speed against the motor's limits.
-    #[pyo3(signature = (dwell = 0.0))]
-    fn summary(&self, dwell: f64) -> PyResult<String> {
-        Ok(self.summarise("summary", dwell)?.to_string())
+    #[pyo3(signature = (dwell = 0.0, service = None, life_target = 20000.0))]
+    fn summary(&self, dwell: f64, service: Option<(f64, f64)>, life_target: f64) -> PyResult<String> {
+        Ok(self.summarise("summary", dwell, service, life_target)?.to_string())
     }
 
     /// The summary as a dict: the keys of the CLI's STEM.summary.json
-    /// (docs/summary-file.md), SI units, None for no limit.
-    #[pyo3(signature = (dwell = 0.0))]
-    fn summary_dict<'py>(&self, py: Python<'py>, dwell: f64) -> PyResult<Bound<'py, PyAny>> {
-        let summary = self.summarise("summary_dict", dwell)?;
+    /// (docs/summary-file.md), SI units, None for no limit. With drives that hold reducer
+    /// data, `["reducers"]` has each reducer's life (in years too with
+    /// `service=(hours_per_day, days_per_year)`) and checks.
+    #[pyo3(signature = (dwell = 0.0, service = None, life_target = 20000.0))]
+    fn summary_dict<'py>(
+        &self,
+        py: Python<'py>,
+        dwell: f64,
+        service: Option<(f64, f64)>,
+        life_target: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let summary = self.summarise("summary_dict", dwell, service, life_target)?;
         let robot = self.planned("summary_dict")?;
         let text = summary_json::to_json_string(&summary, robot, "python").map_err(core_error)?;
         PyModule::import(py, "json")?.call_method1("loads", (text,))
@@ -351,7 +363,7 @@ impl PyTrajectory {
     /// True when no limit is exceeded: every joint speed within its limit, every
     /// angle within its range, and with drives every motor within its limits.
     fn within_limits(&self) -> PyResult<bool> {
-        Ok(self.summarise("within_limits", 0.0)?.within_limits())
+        Ok(self.summarise("within_limits", 0.0, None, DEFAULT_LIFE_TARGET_H)?.within_limits())
     }
 
     /// The drives of the motor columns, or None.

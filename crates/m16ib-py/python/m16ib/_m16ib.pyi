@@ -237,7 +237,9 @@ _Limit6 = _ArrayLike | list[float | None]
 class Drives:
     """Six drive trains, motor side, SI: gear_ratio N > 0, efficiency η in (0, 1], rotor_inertia_kgm2 J_m,
     viscous_nms_per_rad B, coulomb_nm T_c ≥ 0, and the motor limits rated_torque_nm, peak_torque_nm (N·m),
-    max_speed_rpm (rpm), each entry > 0 or None (no limit). ValueError names the key and the joint."""
+    max_speed_rpm (rpm), each entry > 0 or None (no limit); each joint's reducer, joint side (reducer_type
+    "rv" or "harmonic" and its catalogue figures; the four life figures together). ValueError names the
+    key and the joint."""
 
     def __new__(
         cls,
@@ -249,6 +251,16 @@ class Drives:
         rated_torque_nm: _Limit6 | None = None,
         peak_torque_nm: _Limit6 | None = None,
         max_speed_rpm: _Limit6 | None = None,
+        *,
+        reducer_type: Sequence[Literal["rv", "harmonic"] | None] | None = None,
+        reducer_rated_torque_nm: _Limit6 | None = None,
+        reducer_rated_speed_rpm: _Limit6 | None = None,
+        reducer_rated_life_h: _Limit6 | None = None,
+        reducer_peak_torque_nm: _Limit6 | None = None,
+        reducer_momentary_torque_nm: _Limit6 | None = None,
+        reducer_average_torque_nm: _Limit6 | None = None,
+        reducer_max_input_speed_rpm: _Limit6 | None = None,
+        reducer_average_input_speed_rpm: _Limit6 | None = None,
     ) -> Drives: ...
     @staticmethod
     def from_json(path: _PathLike) -> Drives:
@@ -269,6 +281,24 @@ class Drives:
     def peak_torque_nm(self) -> list[float | None]: ...
     @property
     def max_speed_rpm(self) -> list[float | None]: ...
+    @property
+    def reducer_type(self) -> list[Literal["rv", "harmonic"] | None]: ...
+    @property
+    def reducer_rated_torque_nm(self) -> list[float | None]: ...
+    @property
+    def reducer_rated_speed_rpm(self) -> list[float | None]: ...
+    @property
+    def reducer_rated_life_h(self) -> list[float | None]: ...
+    @property
+    def reducer_peak_torque_nm(self) -> list[float | None]: ...
+    @property
+    def reducer_momentary_torque_nm(self) -> list[float | None]: ...
+    @property
+    def reducer_average_torque_nm(self) -> list[float | None]: ...
+    @property
+    def reducer_max_input_speed_rpm(self) -> list[float | None]: ...
+    @property
+    def reducer_average_input_speed_rpm(self) -> list[float | None]: ...
     @property
     def armature(self) -> list[float]:
         """N²·J_m (kg·m²) per joint: Pinocchio's model.armature."""
@@ -342,10 +372,15 @@ class Trajectory:
         """Writes the Foxglove MCAP log atomically (the CLI's bytes). Raises OSError; ValueError without rates."""
     def write_plots(self, dir: _PathLike) -> list[str]:
         """Writes the report's figures as PNG files into dir; returns their paths."""
-    def summary(self, dwell: float = 0.0) -> str:
+    def summary(
+        self, dwell: float = 0.0, service: tuple[float, float] | None = None, life_target: float = 20000.0
+    ) -> str:
         """Per-joint peak torque, speed against its limit, and range margin; with drives the motor sizing
-        (peak and RMS torque over the motion and the duty cycle with dwell s at the final pose, speed)."""
-    def summary_dict(self, dwell: float = 0.0) -> dict:
+        (peak and RMS torque over the motion and the duty cycle with dwell s at the final pose, speed) and
+        the reducers' lives (years with service=(hours_per_day, days_per_year)) and checks."""
+    def summary_dict(
+        self, dwell: float = 0.0, service: tuple[float, float] | None = None, life_target: float = 20000.0
+    ) -> dict:
         """The summary with the keys of the CLI's STEM.summary.json (SI units; None: no limit)."""
     def within_limits(self) -> bool:
         """True when no joint or motor limit is exceeded."""
