@@ -212,3 +212,16 @@ def test_bad_reducer_figures_raise_value_error_naming_key_and_joint(kwargs, need
     with pytest.raises(ValueError) as e:
         m16ib.Drives([100] * 6, **kwargs)
     assert_names(e, *needles)
+
+
+def test_the_sweep_s_shortest_reducer_life_is_the_single_lifts(drives):
+    table = m16ib.sweep(mass="2,8", height=0.2, time="5,10", drives=drives, dwell=1.0)
+    assert len(table["mass"]) == 4
+    for k in range(4):
+        traj = m16ib.lift(mass=table["mass"][k], height=0.2, time=table["time"][k], drives=drives)
+        joints = traj.summary_dict(dwell=1.0)["reducers"]["joints"]
+        life, joint = min((j["life_h"], j["joint"]) for j in joints if j["life_h"] is not None)
+        assert table["min_reducer_life_h"][k] == life and table["min_reducer_life_joint"][k] == joint, k
+    # Heavier and faster wears the reducers out sooner.
+    assert table["min_reducer_life_h"][2] < table["min_reducer_life_h"][1]
+    assert "min_reducer_life_h" not in m16ib.sweep(mass=2, height=0.2, time=10, drives=m16ib.Drives([100] * 6))

@@ -151,9 +151,9 @@ pub fn sweep<'py>(
         return Err(e);
     }
     let table = result.map_err(core_error)?;
-    let (with_drives, min) = (spec.drives.is_some(), spec.time == Times::Min);
-    let names = core::header(with_drives, min);
-    let cells: Vec<Vec<Cell>> = table.iter().map(|r| r.cells(with_drives, min)).collect();
+    let columns = core::Columns::of(&spec);
+    let names = core::header(columns);
+    let cells: Vec<Vec<Cell>> = table.iter().map(|r| r.cells(columns)).collect();
     let out = PyDict::new(py);
     for (c, name) in names.iter().enumerate() {
         let column = cells.iter().map(|row| &row[c]);

@@ -97,6 +97,23 @@ fn catch_interrupt() {
 
 pub fn run(a: &SweepArgs) -> Result<ExitCode> {
     let started = Instant::now();
+    // The table gives each point's shortest reducer life in hours; the years and the target
+    // are the single runs' judgements.
+    if let Some(s) = a.drives.service {
+        let value = format!("{},{}", s.hours_per_day, s.days_per_year);
+        return Err(Error::invalid(
+            "service",
+            value,
+            "is not used by sweep (min_reducer_life_h is in hours); it is for lift, dynamics and retime",
+        ));
+    }
+    if a.drives.life_target != m16ib_core::jobs::summary::DEFAULT_LIFE_TARGET_H {
+        return Err(Error::invalid(
+            "life-target",
+            a.drives.life_target,
+            "is not used by sweep (min_reducer_life_h is in hours); it is for lift, dynamics and retime",
+        ));
+    }
     let (mass, height, time) =
         (Axis::parse("mass", &a.mass)?, Axis::parse("height", &a.height)?, Times::parse(&a.time)?);
     // One robot per mass, each as `lift --mass` loads it.
@@ -162,8 +179,7 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
     let rows = rows?;
     let computed = computing.elapsed();
 
-    let (with_drives, min) = (spec.drives.is_some(), spec.time == Times::Min);
-    let csv = sweep::to_csv_string(&rows, with_drives, min);
+    let csv = sweep::to_csv_string(&rows, sweep::Columns::of(&spec));
     let plots = if a.no_plots { Vec::new() } else { heat_maps(&spec, &rows, robots[0].names().robot.as_str())? };
     if INTERRUPTED.load(Ordering::Relaxed) {
         return Err(Error::SweepInterrupted { done: n, total: n });
@@ -187,6 +203,7 @@ fn most_loaded(r: &Point) -> f64 {
 /// time (`sweep_height_<H>m.png`); with `--time min`, the shortest time over mass × height.
 fn heat_maps(spec: &SweepSpec, rows: &[Point], robot: &str) -> Result<Vec<(String, Vec<u8>)>> {
     let masses = &spec.mass.0;
+    let reducers = sweep::Columns::of(spec).reducers;
     let mut out = Vec::new();
     match &spec.time {
         Times::Fixed(times) => {
@@ -211,6 +228,18 @@ fn heat_maps(spec: &SweepSpec, rows: &[Point], robot: &str) -> Result<Vec<(Strin
                     feasible: &feasible,
                 })?;
                 out.push((format!("sweep_height_{}m.png", Number(h)), png));
+                if reducers {
+                    let lives: Vec<f64> = cells.iter().map(|r| shortest_life(r)).collect();
+                    let png = reducer_map(
+                        &format!("Lift of {} m", Number(h)),
+                        robot,
+                        masses,
+                        ("duration (s)", &times.0),
+                        &lives,
+                        &feasible,
+                    )?;
+                    out.push((format!("sweep_reducer_life_height_{}m.png", Number(h)), png));
+                }
             }
         }
         Times::Min => {
@@ -230,7 +259,45 @@ fn heat_maps(spec: &SweepSpec, rows: &[Point], robot: &str) -> Result<Vec<(Strin
                 feasible: &feasible,
             })?;
             out.push(("sweep_min_time.png".to_string(), png));
+            if reducers {
+                let lives: Vec<f64> = cells.iter().map(|r| shortest_life(r)).collect();
+                let png = reducer_map(
+                    "The shortest lifts",
+                    robot,
+                    masses,
+                    ("height (m)", &spec.height.0),
+                    &lives,
+                    &feasible,
+                )?;
+                out.push(("sweep_min_time_reducer_life.png".to_string(), png));
+            }
         }
     }
     Ok(out)
+}
+
+/// log10 of a row's shortest reducer life (h; NaN without one).
+fn shortest_life(r: &Point) -> f64 {
+    r.figures.as_ref().and_then(|f| f.min_reducer_life).map_or(f64::NAN, |(l, _)| l.log10())
+}
+
+/// The heat map of the shortest reducer life (log10 h) over payload `masses` × `y`.
+fn reducer_map(
+    what: &str,
+    robot: &str,
+    masses: &[f64],
+    y: (&str, &[f64]),
+    lives: &[f64],
+    feasible: &[bool],
+) -> Result<Vec<u8>> {
+    let with = lives.iter().filter(|l| l.is_finite()).count();
+    heat_map_png(&HeatMap {
+        title: &format!("{what}: the shortest reducer life"),
+        subtitle: &format!("{robot}; {with} of {} points with a finite life", lives.len()),
+        x: ("payload (kg)", masses),
+        y,
+        value_label: "log10 of the shortest reducer life (h)",
+        values: lives,
+        feasible,
+    })
 }

@@ -158,6 +158,12 @@ fn every_row_is_lift_at_that_point_bit_for_bit() {
             assert_eq!(num(&h, r, &format!("rms_tau_motor{n}")), motor["rms_torque_cycle_nm"].as_f64().unwrap());
             assert_eq!(num(&h, r, &format!("peak_speed_motor_rpm{n}")), motor["peak_speed_rpm"].as_f64().unwrap());
         }
+        // The shortest reducer life and its joint, as the single run's summary has them.
+        let lives: Vec<(f64, usize)> =
+            (0..6).filter_map(|i| j["reducers"]["joints"][i]["life_h"].as_f64().map(|l| (l, i + 1))).collect();
+        let shortest = lives.iter().copied().min_by(|a, b| a.0.total_cmp(&b.0)).unwrap();
+        assert_eq!(num(&h, r, "min_reducer_life_h"), shortest.0);
+        assert_eq!(num(&h, r, "min_reducer_life_joint"), shortest.1 as f64);
         let margin = (0..6).map(|i| j["joints"][i]["range_margin_rad"].as_f64().unwrap()).fold(f64::INFINITY, f64::min);
         assert_eq!(num(&h, r, "range_margin_deg"), margin.to_degrees());
         let within = j["within_limits"].as_bool().unwrap();
@@ -174,6 +180,9 @@ fn every_row_is_lift_at_that_point_bit_for_bit() {
     assert_eq!(field(&h, &rows[0], "binding"), "joint 2 torque");
     assert_eq!(field(&h, &rows[1], "feasible"), "true");
     assert!(out.join("plots/sweep_height_0.2m.png").exists() && out.join("plots/sweep_height_3m.png").exists());
+    assert!(out.join("plots/sweep_reducer_life_height_0.2m.png").exists());
+    // An unreachable point has no life.
+    assert_eq!(field(&h, &rows[2], "min_reducer_life_h"), "");
 }
 
 #[test]

@@ -49,7 +49,7 @@ use crate::math::consts::NJ;
 use crate::model::drives::{Drives, Reducer, ReducerKind};
 
 /// What a reducer check compares.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ReducerQuantity {
     /// The motion's peak |τ| against the allowed start/stop (repeated peak) torque.
     PeakTorque,

@@ -45,9 +45,10 @@ fn tag(limit: Limit) -> u32 {
         Limit::Joint(j, Quantity::Torque) => (2, j),
         Limit::Motor(j, MotorQuantity::Speed) => (3, j),
         Limit::Motor(j, MotorQuantity::PeakTorque) => (4, j),
-        // Angles and RMS torques are no constraint of the retiming.
+        // Angles, RMS torques and the reducers' checks are no constraint of the retiming.
         Limit::Joint(j, Quantity::Angle) => (5, j),
         Limit::Motor(j, MotorQuantity::RmsTorque) => (6, j),
+        Limit::Reducer(j, _) => (7, j),
     };
     kind << 8 | j as u32
 }

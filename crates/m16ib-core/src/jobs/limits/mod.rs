@@ -16,6 +16,7 @@ pub use verdict::{check_limits, Violation};
 
 use std::fmt;
 
+use crate::dynamics::reducer::ReducerQuantity;
 use crate::math::consts::NJ;
 use crate::model::robot::Robot;
 
@@ -118,20 +119,23 @@ impl MotorQuantity {
 
 /// One limit of one joint or of its motor: what a verdict names and what binds
 /// a motion, in the words of the messages and the sweep's table: `joint 2
-/// torque`, `motor 2 peak torque`, `motor 3 rms torque`, `motor 1 speed`.
+/// torque`, `motor 2 peak torque`, `motor 3 rms torque`, `motor 1 speed`,
+/// `reducer 2 peak torque`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Limit {
     /// A quantity of joint 1 … 6.
     Joint(usize, Quantity),
     /// A figure of motor 1 … 6.
     Motor(usize, MotorQuantity),
+    /// A check of reducer 1 … 6.
+    Reducer(usize, ReducerQuantity),
 }
 
 impl Limit {
     /// The joint (or the joint's motor), 1 … 6.
     pub fn joint(self) -> usize {
         match self {
-            Limit::Joint(j, _) | Limit::Motor(j, _) => j,
+            Limit::Joint(j, _) | Limit::Motor(j, _) | Limit::Reducer(j, _) => j,
         }
     }
 }
@@ -147,6 +151,9 @@ impl fmt::Display for Limit {
                     MotorQuantity::Speed => "speed",
                 };
                 write!(f, "motor {j} {what}")
+            }
+            Limit::Reducer(j, q) => {
+                write!(f, "reducer {j} {}", q.name().trim_start_matches("reducer_").replace('_', " "))
             }
         }
     }

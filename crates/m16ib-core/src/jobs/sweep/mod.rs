@@ -16,7 +16,8 @@
 //! The table ([`header`], [`Point::cells`], [`to_csv_string`]):
 //! `mass,height,time,feasible,binding,peak_tau1..6,rms_tau1..6,speed_use1..6,range_margin_deg`,
 //! with drives `peak_tau_motor1..6,rms_tau_motor1..6,peak_speed_motor_rpm1..6`,
-//! with `--time min` `min_time`, and last `reason`:
+//! with reducer data in the drives `min_reducer_life_h,min_reducer_life_joint`,
+//! with `--time min` `min_time`, and last `reason` ([`Columns`]):
 //!
 //! - `peak_tau` (N·m): the summary's peak |τ_i|; `rms_tau` (N·m): √(∫τ_i² dt / T) by the
 //!   trapezoid rule over the samples, as the motors' RMS ([`crate::jobs::summary::Motors`]);
@@ -24,8 +25,11 @@
 //!   file (empty without a limit); `range_margin_deg`: the smallest of the six range margins (°).
 //! - `peak_tau_motor`, `rms_tau_motor` (over the duty cycle, with `dwell`), `peak_speed_motor_rpm`:
 //!   the summary's motor figures.
-//! - `binding`: the first exceeded limit (joint limits by joint, then the motors'), else the
-//!   tightest: the largest use among the speed, acceleration and torque limits and the motors'
+//! - `min_reducer_life_h`, `min_reducer_life_joint`: the shortest of the summary's reducer lives
+//!   ([`crate::dynamics::reducer`], with `dwell`) and its joint; empty when no joint has one.
+//! - `binding`: the first exceeded limit (joint limits by joint, then the motors', then the
+//!   reducers'), else the tightest: the largest use among the speed, acceleration and torque
+//!   limits, the motors' and the reducers'
 //!   (the joint range, which neither mass nor time moves, has its own column). `joint 2 torque`,
 //!   `motor 2 peak torque`. With `--time min`, what stops a shorter motion ([`Limit`](crate::jobs::limits::Limit)).
 //! - `feasible`: the lift exists and exceeds no limit; `reason`: why not (the error, or the
@@ -46,7 +50,7 @@ use point::evaluate;
 
 pub use point::{Figures, Point};
 pub use spec::{describe, Axis, SweepSpec, Times, MAX_SWEEP_POINTS};
-pub use table::{header, to_csv_string, Cell};
+pub use table::{header, to_csv_string, Cell, Columns};
 
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};

@@ -49,6 +49,9 @@ pub struct Figures {
     /// With drives: per motor the peak |τ_m| (N·m), the RMS τ_m over the cycle (N·m) and the
     /// peak speed (rpm).
     pub motors: Option<[[f64; NJ]; 3]>,
+    /// With reducer data: the shortest reducer life (h) and its joint (1 … 6); `None` when no
+    /// joint has a finite life (none moves, or no joint has the four life figures).
+    pub min_reducer_life: Option<(f64, usize)>,
 }
 
 impl Point {
@@ -140,20 +143,32 @@ fn figures(traj: &Trajectory, s: &Summary) -> Figures {
         motors: s.motors.as_ref().map(|m| {
             [m.joints.map(|j| j.torque.value), m.joints.map(|j| j.rms_cycle), m.joints.map(|j| j.speed.value * RPM)]
         }),
+        min_reducer_life: s.reducers.as_ref().and_then(|r| {
+            r.joints
+                .iter()
+                .enumerate()
+                .filter_map(|(i, j)| j.life_h.map(|l| (l, i + 1)))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+        }),
     }
 }
 
-/// The first exceeded limit's name and description: joint limits by joint, then the motors'.
+/// The first exceeded limit's name and description: joint limits by joint, then the motors',
+/// then the reducers'.
 fn first_exceeded(s: &Summary) -> Option<(String, String)> {
     if let Some(v) = s.exceeded.first() {
         return Some((Limit::Joint(v.joint, v.quantity).to_string(), format!("exceeded: {v}")));
     }
-    let m = s.motors.as_ref()?.exceeded.first()?;
-    Some((Limit::Motor(m.joint, m.quantity).to_string(), format!("exceeded: {m}")))
+    if let Some(m) = s.motors.as_ref().and_then(|m| m.exceeded.first()) {
+        return Some((Limit::Motor(m.joint, m.quantity).to_string(), format!("exceeded: {m}")));
+    }
+    let r = s.reducers.as_ref()?.exceeded.first()?;
+    Some((Limit::Reducer(r.joint, r.check.quantity).to_string(), format!("exceeded: {r}")))
 }
 
-/// The limit used most (peak / limit) among the speed, acceleration and torque limits and the
-/// motors'; the first of equals, in joint then quantity order. Empty when none is checked.
+/// The limit used most (peak / limit) among the speed, acceleration and torque limits, the
+/// motors' and the reducers'; the first of equals, in joint then quantity order. Empty when
+/// none is checked.
 fn tightest(limits: &Limits, traj: &Trajectory, s: &Summary) -> String {
     let mut best: Option<(f64, String)> = None;
     let mut consider = |used: f64, name: &dyn Fn() -> String| {
@@ -177,6 +192,13 @@ fn tightest(limits: &Limits, traj: &Trajectory, s: &Summary) -> String {
                 if let Some(u) = u {
                     consider(u, &|| Limit::Motor(i + 1, q).to_string());
                 }
+            }
+        }
+    }
+    if let Some(r) = &s.reducers {
+        for (i, j) in r.joints.iter().enumerate() {
+            for c in j.checks.iter().flatten() {
+                consider(c.utilisation(), &|| Limit::Reducer(i + 1, c.quantity).to_string());
             }
         }
     }

@@ -1,7 +1,7 @@
 //! The sweep's table: the columns, a point's fields, the CSV text.
 
 use crate::io::csv::push_f64;
-use crate::jobs::sweep::Point;
+use crate::jobs::sweep::{Point, SweepSpec, Times};
 use crate::math::consts::NJ;
 
 /// One field of the table.
@@ -15,8 +15,31 @@ pub enum Cell {
     Text(String),
 }
 
-/// The column names, for a sweep with `drives` and/or `min` time.
-pub fn header(drives: bool, min: bool) -> Vec<String> {
+/// Which optional columns a sweep's table has.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Columns {
+    /// The motors' figures (a sweep with drives).
+    pub drives: bool,
+    /// The shortest reducer life (drives with reducer data).
+    pub reducers: bool,
+    /// `min_time` (a sweep of `--time min`).
+    pub min: bool,
+}
+
+impl Columns {
+    /// The columns of the sweep `spec`.
+    pub fn of(spec: &SweepSpec) -> Columns {
+        Columns {
+            drives: spec.drives.is_some(),
+            reducers: spec.drives.is_some_and(|d| d.reducer.iter().any(|r| r.is_given())),
+            min: spec.time == Times::Min,
+        }
+    }
+}
+
+/// The column names of a table with `columns`.
+pub fn header(columns: Columns) -> Vec<String> {
+    let Columns { drives, reducers, min } = columns;
     let mut h: Vec<String> = ["mass", "height", "time", "feasible", "binding"].map(String::from).into();
     let six = |h: &mut Vec<String>, name: &str| h.extend((1..=NJ).map(|i| format!("{name}{i}")));
     for name in ["peak_tau", "rms_tau", "speed_use"] {
@@ -28,6 +51,9 @@ pub fn header(drives: bool, min: bool) -> Vec<String> {
             six(&mut h, name);
         }
     }
+    if reducers {
+        h.extend(["min_reducer_life_h", "min_reducer_life_joint"].map(String::from));
+    }
     if min {
         h.push("min_time".into());
     }
@@ -36,8 +62,9 @@ pub fn header(drives: bool, min: bool) -> Vec<String> {
 }
 
 impl Point {
-    /// The row's fields in the order of [`header`] (`drives`, `min` as there).
-    pub fn cells(&self, drives: bool, min: bool) -> Vec<Cell> {
+    /// The row's fields in the order of [`header`].
+    pub fn cells(&self, columns: Columns) -> Vec<Cell> {
+        let Columns { drives, reducers, min } = columns;
         let nan = [f64::NAN; NJ];
         let f = self.figures.as_ref();
         let mut c = vec![
@@ -58,6 +85,11 @@ impl Point {
                 six(&mut c, m.as_ref().map_or(&nan, |m| &m[k]));
             }
         }
+        if reducers {
+            let life = f.and_then(|f| f.min_reducer_life);
+            c.push(Cell::Num(life.map_or(f64::NAN, |l| l.0)));
+            c.push(Cell::Num(life.map_or(f64::NAN, |l| l.1 as f64)));
+        }
         if min {
             c.push(Cell::Num(self.min_time));
         }
@@ -68,11 +100,11 @@ impl Point {
 
 /// The CSV text of `rows` ([`header`], then one line per row; numbers as in `lift.csv`,
 /// the shortest decimal that reads back to the same f64).
-pub fn to_csv_string(rows: &[Point], drives: bool, min: bool) -> String {
-    let mut s = header(drives, min).join(",");
+pub fn to_csv_string(rows: &[Point], columns: Columns) -> String {
+    let mut s = header(columns).join(",");
     s.push('\n');
     for row in rows {
-        for (k, cell) in row.cells(drives, min).into_iter().enumerate() {
+        for (k, cell) in row.cells(columns).into_iter().enumerate() {
             if k > 0 {
                 s.push(',');
             }
