@@ -88,6 +88,19 @@ fn shortened(stem: &str) -> String {
     format!("{}~{hash:08x}", &stem[..cut])
 }
 
+/// The figures a run's summary adds: Fig. 15 with reducer figures in the drives (none
+/// with `--no-plots`).
+pub fn summary_figures(
+    robot: &Robot,
+    summary: &m16ib_core::jobs::summary::Summary,
+    visuals: &VisualArgs,
+) -> Result<Vec<Figure>> {
+    match &summary.reducers {
+        Some(r) if !visuals.no_plots => Ok(vec![m16ib_viz::reducer_life_figure(robot, r)?]),
+        _ => Ok(Vec::new()),
+    }
+}
+
 /// What the visual outputs show: `traj` of `robot`, beside the `plan` it
 /// followed (a simulation), with figures of its own besides the usual ones,
 /// and with `drives` its motors (the MCAP's `/motors`, Fig. 13).

@@ -45,9 +45,9 @@ pub const PLOT_AREA: [f64; 4] = [112.0, 80.0, WIDTH as f64 - 190.0, HEIGHT as f6
 pub const COLORS: [Rgb; 6] =
     [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [140, 86, 75]];
 const DASHES: [&[f64]; 6] = [&[], &[], &[], &[12.0, 6.0], &[2.0, 5.0], &[12.0, 5.0, 2.0, 5.0]];
-const GRID: Rgb = [222, 222, 222];
+pub(crate) const GRID: Rgb = [222, 222, 222];
 const ZERO: Rgb = [150, 150, 150];
-const SUBTLE: Rgb = [90, 90, 90];
+pub(crate) const SUBTLE: Rgb = [90, 90, 90];
 const LINE_WIDTH: f64 = 2.2;
 
 /// One curve of a time chart.
@@ -77,20 +77,20 @@ fn nice_step(span: f64, target: f64) -> (f64, usize) {
 }
 
 /// Multiples of `step` within [lo, hi].
-fn ticks(lo: f64, hi: f64, step: f64) -> Vec<f64> {
+pub(crate) fn ticks(lo: f64, hi: f64, step: f64) -> Vec<f64> {
     let i0 = (lo / step - 1e-9).ceil() as i64;
     let i1 = (hi / step + 1e-9).floor() as i64;
     (i0..=i1).map(|i| i as f64 * step).collect()
 }
 
-fn tick_label(v: f64, step: f64, decimals: usize) -> String {
+pub(crate) fn tick_label(v: f64, step: f64, decimals: usize) -> String {
     let v = if v.abs() < 1e-9 * step { 0.0 } else { v };
     format!("{v:.decimals$}")
 }
 
 /// Axis limits rounded out to whole tick steps around [min, max]. A flat
 /// range (all values equal to within 1e-12 of their size) gets ±10 % (or ±1).
-fn value_axis(min: f64, max: f64, target: f64) -> (f64, f64, f64, usize) {
+pub(crate) fn value_axis(min: f64, max: f64, target: f64) -> (f64, f64, f64, usize) {
     let size = min.abs().max(max.abs());
     let (min, max) = if max - min <= 1e-12 * size.max(1.0) {
         let c = 0.5 * (min + max);
@@ -104,12 +104,12 @@ fn value_axis(min: f64, max: f64, target: f64) -> (f64, f64, f64, usize) {
 }
 
 /// x + 0.5 snapped to a pixel centre, for crisp one-pixel lines.
-fn snap(v: f64) -> f64 {
+pub(crate) fn snap(v: f64) -> f64 {
     v.floor() + 0.5
 }
 
 /// A legend box with one row per (label, colour, dash) at the top left (x, y).
-fn legend(c: &mut Canvas, x: f64, y: f64, entries: &[(&str, Rgb, &[f64], bool)]) {
+pub(crate) fn legend(c: &mut Canvas, x: f64, y: f64, entries: &[(&str, Rgb, &[f64], bool)]) {
     let (cw, ch) = Font::Normal.cell();
     let longest = entries.iter().map(|e| e.0.chars().count()).max().unwrap_or(0);
     let row = ch as f64 + 8.0;
@@ -128,7 +128,7 @@ fn legend(c: &mut Canvas, x: f64, y: f64, entries: &[(&str, Rgb, &[f64], bool)])
 }
 
 /// Title and subtitle, centred over [l, r].
-fn heading(c: &mut Canvas, title: &str, subtitle: &str, l: f64, r: f64) {
+pub(crate) fn heading(c: &mut Canvas, title: &str, subtitle: &str, l: f64, r: f64) {
     c.text(title, 0.5 * (l + r), 14.0, Font::Title, BLACK, HAlign::Center, VAlign::Top);
     c.text(subtitle, 0.5 * (l + r), 46.0, Font::Small, SUBTLE, HAlign::Center, VAlign::Top);
 }

@@ -54,8 +54,13 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
         (target_name.display().to_string(), csv::to_csv_string(&traj).into_bytes()),
         (format!("{stem}.summary.json"), json.into_bytes()),
     ];
-    let run =
-        outputs::Run { robot: &robot, traj: &traj, plan: None, extra_figures: Vec::new(), drives: drives.as_ref() };
+    let run = outputs::Run {
+        robot: &robot,
+        traj: &traj,
+        plan: None,
+        extra_figures: outputs::summary_figures(&robot, &summary, &a.visuals)?,
+        drives: drives.as_ref(),
+    };
     let written = outputs::write_run(&a.out, &stem, files, &run, &a.visuals)?;
 
     say!(

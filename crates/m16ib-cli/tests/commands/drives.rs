@@ -185,10 +185,20 @@ fn with_drives_the_figures_include_the_motors_operating_points() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let png = std::fs::read(out.join("plots/fig13_motor_operating_points.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    // Without drives there is no Fig. 13.
+    // With reducer data, Fig. 15 too: 1000 × 640, as the others.
+    let png = std::fs::read(out.join("plots/fig15_reducer_life.png")).unwrap();
+    assert_eq!((&png[..8], &png[16..24]), (&b"\x89PNG\r\n\x1a\n"[..], &[0, 0, 3, 0xe8, 0, 0, 2, 0x80][..]));
+    // Without drives there is no Fig. 13 and no Fig. 15; without reducer data no Fig. 15.
     let plain = dir.join("plain");
     assert!(m16ib(&["lift", "--no-mcap", "--out", s(&plain)]).status.success());
     assert!(!plain.join("plots/fig13_motor_operating_points.png").exists());
+    assert!(!plain.join("plots/fig15_reducer_life.png").exists());
+    let motors_only = dir.join("motors.json");
+    std::fs::write(&motors_only, r#"{"gear_ratio": [100, 100, 100, 50, 50, 50]}"#).unwrap();
+    let bare = dir.join("bare");
+    assert!(m16ib(&["lift", "--drives", s(&motors_only), "--no-mcap", "--out", s(&bare)]).status.success());
+    assert!(bare.join("plots/fig13_motor_operating_points.png").exists());
+    assert!(!bare.join("plots/fig15_reducer_life.png").exists());
 }
 
 #[test]
