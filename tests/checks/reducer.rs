@@ -233,6 +233,11 @@ fn the_drives_file_s_reducer_keys_are_strict() {
     refused(ok.replace("[15, 15, null", "[15, 0, null"), &["reducer_rated_speed_rpm", "joint 2", "> 0"]);
     refused(ok.replace("[15, 15, null", "[15, -3, null"), &["reducer_rated_speed_rpm", "joint 2"]);
     refused(ok.replace("[15, 15, null", "[15, 1e999, null"), &["reducer_rated_speed_rpm", "joint 2"]);
+    refused(ok.replace("[1000, 1000, null", "[1000, 1e308, null"), &["reducer_rated_torque_nm", "joint 2", "at most"]);
+    refused(
+        ok.replace("[6000, 6000, null", "[6000, 1e300, null"),
+        &["reducer_rated_life_h", "joint 2", "at most 1e9 h"],
+    );
     refused(ok.replace("[15, 15, null", "[15, \"15\", null"), &["reducer_rated_speed_rpm", "joint 2"]);
     refused(
         ok.replace("[2500, null, 900, null, null, null]", "[2500, null, 900, null, null]"),

@@ -22,7 +22,10 @@
 //! its inertia reflected to the joint, N²·J_m (Pinocchio's `armature`), adds to
 //! the arm's mass matrix: [`Drives::armature`], [`crate::Robot::with_armature`].
 
-use crate::math::consts::NJ;
+use crate::math::consts::{MAX_SPEED, MAX_TORQUE, NJ};
+
+/// The longest rated life accepted (h): 10⁹ h, some 100 000 years.
+pub const MAX_LIFE_H: f64 = 1e9;
 use crate::math::error::{Error, Result};
 
 /// A figure's check: the file's key, its six values, the test and the domain it states.
@@ -211,12 +214,20 @@ impl Drives {
             return Some(bad);
         }
         // Reducer figures: each > 0 where given (a rated speed or life of zero would make the
-        // life zero or infinite), in file order, then the life's four figures together.
+        // life zero or infinite) and within the model's bounds, in file order, then the life's
+        // four figures together.
         for key in 0..8 {
             for (j, r) in self.reducer.iter().enumerate() {
                 let (name, v) = r.numbers()[key];
-                if v.is_some_and(|x| !positive(x)) {
-                    return Some((name, j, "must be > 0 (or null: not given)"));
+                let (bound, domain) = if name.ends_with("_rpm") {
+                    (MAX_SPEED * 60.0 / std::f64::consts::TAU, "must be > 0 and at most 9.5e6 rpm (or null: not given)")
+                } else if name.ends_with("_h") {
+                    (MAX_LIFE_H, "must be > 0 and at most 1e9 h (or null: not given)")
+                } else {
+                    (MAX_TORQUE, "must be > 0 and at most 1e15 N·m (or null: not given)")
+                };
+                if v.is_some_and(|x| !(positive(x) && x <= bound)) {
+                    return Some((name, j, domain));
                 }
             }
         }
