@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use m16ib_core::io::output::Staged;
+use m16ib_core::jobs::summary::Summary;
 use m16ib_core::model::drives::Drives;
 use m16ib_core::{Error, Result, Robot, Trajectory};
 use m16ib_viz::layout::{layout_json, layout_json_with_plan};
@@ -90,11 +91,7 @@ fn shortened(stem: &str) -> String {
 
 /// The figures a run's summary adds: Fig. 15 with reducer figures in the drives (none
 /// with `--no-plots`).
-pub fn summary_figures(
-    robot: &Robot,
-    summary: &m16ib_core::jobs::summary::Summary,
-    visuals: &VisualArgs,
-) -> Result<Vec<Figure>> {
+fn summary_figures(robot: &Robot, summary: &Summary, visuals: &VisualArgs) -> Result<Vec<Figure>> {
     match &summary.reducers {
         Some(r) if !visuals.no_plots => Ok(vec![m16ib_viz::reducer_life_figure(robot, r)?]),
         _ => Ok(Vec::new()),
@@ -110,6 +107,22 @@ pub struct Run<'a> {
     pub plan: Option<&'a Trajectory>,
     pub extra_figures: Vec<Figure>,
     pub drives: Option<&'a Drives>,
+}
+
+impl<'a> Run<'a> {
+    /// A run of `traj` alone (no plan) judged in `summary`, with the figures the summary
+    /// adds (`extra`, then Fig. 15 with reducer data).
+    pub fn judged(
+        robot: &'a Robot,
+        traj: &'a Trajectory,
+        summary: &Summary,
+        drives: Option<&'a Drives>,
+        mut extra: Vec<Figure>,
+        visuals: &VisualArgs,
+    ) -> Result<Run<'a>> {
+        extra.extend(summary_figures(robot, summary, visuals)?);
+        Ok(Run { robot, traj, plan: None, extra_figures: extra, drives })
+    }
 }
 
 /// Writes `files` (name, bytes) and the visual outputs of `run` named after

@@ -54,13 +54,7 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
         (target_name.display().to_string(), csv::to_csv_string(&traj).into_bytes()),
         (format!("{stem}.summary.json"), json.into_bytes()),
     ];
-    let run = outputs::Run {
-        robot: &robot,
-        traj: &traj,
-        plan: None,
-        extra_figures: outputs::summary_figures(&robot, &summary, &a.visuals)?,
-        drives: drives.as_ref(),
-    };
+    let run = outputs::Run::judged(&robot, &traj, &summary, drives.as_ref(), Vec::new(), &a.visuals)?;
     let written = outputs::write_run(&a.out, &stem, files, &run, &a.visuals)?;
 
     say!(

@@ -163,13 +163,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         ("lift.csv".to_string(), csv::to_csv_string(&traj).into_bytes()),
         ("lift.summary.json".to_string(), json.into_bytes()),
     ];
-    let run = outputs::Run {
-        robot: &robot,
-        traj: &traj,
-        plan: None,
-        extra_figures: outputs::summary_figures(&robot, &summary, &a.visuals)?,
-        drives: drives.as_ref(),
-    };
+    let run = outputs::Run::judged(&robot, &traj, &summary, drives.as_ref(), Vec::new(), &a.visuals)?;
     let written = outputs::write_run(&a.out, "lift", files, &run, &a.visuals)?;
 
     let d = spec.path.direction;

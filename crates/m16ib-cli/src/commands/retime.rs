@@ -55,18 +55,17 @@ pub fn run(a: &RetimeArgs) -> Result<ExitCode> {
     let (traj, summary, json) = verdict::summarise(&robot, &limits, r.traj, drives.as_ref(), &a.drives, "retime")?;
     let computed = started.elapsed();
 
-    let mut extra = if a.visuals.no_plots {
+    let extra = if a.visuals.no_plots {
         Vec::new()
     } else {
         vec![m16ib_viz::phase_plane_figure(&robot, &r.profile.s, &r.profile.x, &r.x_max, duration)?]
     };
-    extra.extend(outputs::summary_figures(&robot, &summary, &a.visuals)?);
     let files = vec![
         (format!("{stem}.trj"), trj::to_trj_string(&traj).into_bytes()),
         (format!("{stem}.csv"), csv::to_csv_string(&traj).into_bytes()),
         (format!("{stem}.summary.json"), json.into_bytes()),
     ];
-    let run = outputs::Run { robot: &robot, traj: &traj, plan: None, extra_figures: extra, drives: drives.as_ref() };
+    let run = outputs::Run::judged(&robot, &traj, &summary, drives.as_ref(), extra, &a.visuals)?;
     let written = outputs::write_run(&a.out, &stem, files, &run, &a.visuals)?;
 
     say!(
