@@ -365,9 +365,9 @@ other chain runs the general code. Every fast path equals its plain oracle withi
 What bounds it, in this run: one state is {flops} floating-point operations ({sincos}
 of them the six sines and cosines) in {ops} arithmetic instructions (a fused
 multiply–add counts two operations and one instruction). The core's measured peak is
-{peak:.1} GFLOP/s (twelve independent chains of {lanes}-lane fused multiply–adds, no
-memory traffic). One call runs at {one:.1} GFLOP/s, {one_pct:.0} % of it, bound by the
-latency of its chain; the one-thread batch at {b1:.1} GFLOP/s, {b1_pct:.0} %, where the
+{peak:.1f} GFLOP/s (twelve independent chains of {lanes}-lane fused multiply–adds, no
+memory traffic). One call runs at {one:.1f} GFLOP/s, {one_pct:.0f} % of it, bound by the
+latency of its chain; the one-thread batch at {b1:.1f} GFLOP/s, {b1_pct:.0f} %, where the
 transposition into lanes, the quadrant selection of the sines and the loads and stores
 of the outward vectors share the ports with the arithmetic.
 """
