@@ -21,6 +21,7 @@ mod payload;
 mod presets;
 mod readers;
 mod reducer;
+mod regressor;
 mod retime;
 mod robot_file;
 mod sample_rates;

@@ -64,6 +64,7 @@
 //! |  | [`fd_cholesky`](dynamics::fd_cholesky) | the same θ̈ as M⁻¹(τ − h) by the LTDL factorisation |
 //! |  | [`batch`](dynamics::batch) | RNEA, M(θ) and forward dynamics over many states, on every core |
 //! |  | [`motor`](dynamics::motor) | what each motor delivers behind its gearbox: τ_m, ω_m |
+//! |  | [`regressor`](dynamics::regressor) | the payload's torques as Y_p(θ, θ̇, θ̈)·π, linear in its ten inertial parameters |
 //! |  | [`reducer`](dynamics::reducer) | each reducer's life and load over a motion (the RV and strain-wave makers' formulas) |
 //! | [`timing`] | [`path`](timing::path) | the report's straight-line path and its s(t) profile |
 //! |  | [`differentiate`](timing::differentiate) | second-order θ̇, θ̈ from samples |

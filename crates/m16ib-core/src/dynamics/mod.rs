@@ -10,6 +10,7 @@ pub mod fd_cholesky;
 pub mod motor;
 pub mod nonlinear_effects;
 pub mod reducer;
+pub mod regressor;
 pub mod rnea;
 pub(crate) mod rnea_fast;
 
