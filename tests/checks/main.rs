@@ -12,6 +12,7 @@ mod files;
 mod forward_dynamics;
 mod fuzz_parsers;
 mod hostile_input;
+mod identify;
 mod ik_closed;
 mod ik_golden;
 mod kinematics;
