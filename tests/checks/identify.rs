@@ -18,7 +18,7 @@ fn truth() -> Payload {
 /// A finite Fourier series per joint (three harmonics of a 4 s period, over 8 s; 4001 samples
 /// make a 500 Hz log), θ, θ̇, θ̈
 /// exact; within the joint ranges and speeds.
-fn excitation(robot: &Robot, n: usize) -> (Vec<Vector6<f64>>, Vec<Vector6<f64>>, Vec<Vector6<f64>>) {
+fn excitation(robot: &Robot, n: usize) -> [Vec<Vector6<f64>>; 3] {
     let w = std::f64::consts::TAU / 4.0;
     let amp = [0.5, 0.3, 0.3, 1.2, 0.9, 1.4];
     let q0 = Vector6::from_fn(|i, _| 0.5 * (robot.q_min()[i] + robot.q_max()[i]));
@@ -38,7 +38,7 @@ fn excitation(robot: &Robot, n: usize) -> (Vec<Vector6<f64>>, Vec<Vector6<f64>>,
         qd.push(b);
         qdd.push(c);
     }
-    (q, qd, qdd)
+    [q, qd, qdd]
 }
 
 /// Standard normal draws (Box–Muller).
@@ -51,7 +51,7 @@ fn gauss(rng: &mut Rng) -> f64 {
 fn exact_torques_give_the_true_payload() {
     let bare = Robot::m16ib(0.0);
     let loaded = bare.with_payload(truth());
-    let (q, qd, qdd) = excitation(&bare, 501);
+    let [q, qd, qdd] = excitation(&bare, 501);
     let tau: Vec<_> = (0..q.len()).map(|k| rnea(&loaded, &q[k], &qd[k], &qdd[k])).collect();
     for known_mass in [None, Some(7.0)] {
         let e =
@@ -71,7 +71,7 @@ fn exact_torques_give_the_true_payload() {
 fn friction_is_identified_beside_the_payload() {
     let bare = Robot::m16ib(0.0);
     let loaded = bare.with_payload(truth());
-    let (q, qd, qdd) = excitation(&bare, 501);
+    let [q, qd, qdd] = excitation(&bare, 501);
     let (b, tc) = ([12.0, 15.0, 8.0, 2.0, 1.5, 1.0], [20.0, 25.0, 10.0, 3.0, 2.0, 1.5]);
     let tau: Vec<_> = (0..q.len())
         .map(|k| {
@@ -97,7 +97,7 @@ fn noisy_torques_give_estimates_whose_error_bars_cover_the_errors() {
     let bare = Robot::m16ib(0.0);
     let t = truth();
     let loaded = bare.with_payload(t);
-    let (q, qd, qdd) = excitation(&bare, 4001);
+    let [q, qd, qdd] = excitation(&bare, 4001);
     let clean: Vec<_> = (0..q.len()).map(|k| rnea(&loaded, &q[k], &qd[k], &qdd[k])).collect();
     let quantised: Vec<_> = q.iter().map(|v| v.map(|x| (x / 1e-5).round() * 1e-5)).collect();
     let truth_of = |e: &m16ib_core::jobs::identify::PayloadEstimate| {
@@ -155,7 +155,7 @@ fn a_motion_that_cannot_identify_the_payload_is_refused_by_name() {
 fn torques_of_the_wrong_sign_give_a_result_reported_as_no_real_body() {
     let bare = Robot::m16ib(0.0);
     let loaded = bare.with_payload(truth());
-    let (q, qd, qdd) = excitation(&bare, 301);
+    let [q, qd, qdd] = excitation(&bare, 301);
     // The payload's part with its sign flipped: a negative mass.
     let tau: Vec<_> =
         (0..q.len()).map(|k| 2.0 * bare.rnea(&q[k], &qd[k], &qdd[k]) - rnea(&loaded, &q[k], &qd[k], &qdd[k])).collect();
