@@ -61,9 +61,13 @@ fn ignore_file_size_signal() {
     }
 }
 
-/// The message for a core error, with parameter names spelled as flags.
+/// The message for a core error, with parameter names spelled as flags (a positional
+/// argument, named in capitals as in the usage line, as it is: `DIR`).
 fn describe(e: &m16ib_core::Error) -> String {
     match e {
+        m16ib_core::Error::InvalidParameter { name, value, reason } if name.chars().all(|c| c.is_ascii_uppercase()) => {
+            format!("invalid {name} {value}: {reason}")
+        }
         m16ib_core::Error::InvalidParameter { name, value, reason } => format!("invalid --{name} {value}: {reason}"),
         other => other.to_string(),
     }

@@ -7,7 +7,7 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use m16ib_core::io::output::{clean_stale, Cleaned};
+use m16ib_core::io::output::{clean_stale_in, Cleaned};
 use m16ib_core::{Error, Result};
 
 /// Levels of subfolders visited below a DIR: m16ib writes into DIR and `DIR/plots/`.
@@ -31,27 +31,34 @@ pub fn run(a: &CleanArgs) -> Result<ExitCode> {
     }
     for dir in &a.dirs {
         let mut cleaned = Cleaned::default();
-        for d in folders(dir) {
-            cleaned.extend(clean_stale(&d)?);
+        for d in folders(dir)? {
+            cleaned.extend(clean_stale_in(&d)?);
         }
         say_cleaned(dir, &cleaned);
     }
     Ok(ExitCode::SUCCESS)
 }
 
-/// `dir` and the folders beneath it, to [`MAX_DEPTH`], without following links.
-fn folders(dir: &Path) -> Vec<PathBuf> {
+/// `dir` and the folders beneath it, to [`MAX_DEPTH`], without following links; a folder
+/// that cannot be read is an error naming it.
+fn folders(dir: &Path) -> Result<Vec<PathBuf>> {
     let (mut out, mut level) = (Vec::new(), vec![dir.to_path_buf()]);
-    for _ in 0..=MAX_DEPTH {
+    for depth in 0..=MAX_DEPTH {
         let mut next = Vec::new();
         for d in &level {
-            let Ok(entries) = std::fs::read_dir(d) else { continue };
-            next.extend(entries.flatten().filter(|e| e.file_type().is_ok_and(|t| t.is_dir())).map(|e| e.path()));
+            let entries = std::fs::read_dir(d).map_err(|source| Error::Io {
+                action: "read the folder",
+                path: d.clone(),
+                source,
+            })?;
+            if depth < MAX_DEPTH {
+                next.extend(entries.flatten().filter(|e| e.file_type().is_ok_and(|t| t.is_dir())).map(|e| e.path()));
+            }
         }
         out.append(&mut level);
         level = next;
     }
-    out
+    Ok(out)
 }
 
 /// One line per rolled-back journal and per removed file, or that there was nothing.

@@ -394,3 +394,62 @@ fn clean_removes_only_what_dead_runs_left_and_names_it() {
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("absent"));
 }
+
+/// The hex of a path's bytes, as a journal records it.
+fn hex_path(p: &str) -> String {
+    p.bytes().map(|b| format!("{b:02x}")).collect()
+}
+
+#[test]
+fn a_journal_that_m16ib_did_not_write_is_never_acted_on() {
+    let dir = scratch_path!("foreign-journal");
+    let out = dir.join("out");
+    std::fs::create_dir_all(out.join("plots")).unwrap();
+    let victim = dir.join("victim.txt");
+    std::fs::write(&victim, "precious").unwrap();
+    std::fs::write(dir.join("keep.txt"), "mine").unwrap();
+    let mut child = Command::new("true").spawn().unwrap();
+    child.wait().unwrap();
+    let dead = child.id();
+    let tmp = format!(".m16ib-{dead}-0123456789abcdef.tmp");
+    // Targets outside the folder (absolute, `..`), and a temporary m16ib does not name so.
+    for (k, (target, temporary)) in [
+        (victim.to_str().unwrap().to_string(), tmp.clone()),
+        ("../victim.txt".to_string(), format!("../{tmp}")),
+        ("lift.csv".to_string(), "not-ours.tmp".to_string()),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let journal = out.join(format!(".m16ib-{dead}-00000000000000{k:02x}.jnl"));
+        std::fs::write(&journal, format!("m16ib-journal 1\n{} {} -\n", hex_path(&target), hex_path(&temporary)))
+            .unwrap();
+        let o = m16ib(&["clean", s(&out)]);
+        assert_eq!(o.status.code(), Some(1), "{target}: {}", String::from_utf8_lossy(&o.stdout));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("not m16ib's"), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(journal.exists(), "{target}: the journal is kept for the user to look at");
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+        std::fs::remove_file(&journal).unwrap();
+    }
+    // `m16ib clean DIR` leaves DIR's parent alone: a journal there is not DIR's.
+    let parents = dir.join(format!(".m16ib-{dead}-00000000000000ff.jnl"));
+    std::fs::write(&parents, format!("m16ib-journal 1\n{} {} -\n", hex_path("keep.txt"), hex_path(&tmp))).unwrap();
+    ok(&m16ib(&["clean", s(&out)]));
+    assert!(parents.exists() && dir.join("keep.txt").exists());
+    std::fs::remove_file(&parents).unwrap();
+    // Names m16ib never makes stay, whoever's pid they carry.
+    let odd = [
+        format!(".m16ib-{dead}-zzzzzzzzzzzzzzzz.tmp"),
+        format!(".m16ib-{dead}-0123456789ABCDEF.tmp"),
+        format!(".m16ib-+{dead}-0123456789abcdef.tmp"),
+        format!(".m16ib-0{dead}-0123456789abcdef.tmp"),
+    ];
+    for n in &odd {
+        std::fs::write(out.join(n), "x").unwrap();
+        std::fs::write(out.join("plots").join(n), "x").unwrap();
+    }
+    let o = m16ib(&["clean", s(&out)]);
+    ok(&o);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("nothing left behind"));
+    assert!(odd.iter().all(|n| out.join(n).exists() && out.join("plots").join(n).exists()));
+}

@@ -292,8 +292,21 @@ impl Cleaned {
 /// their temporaries and backups, and says what it did. [`Staged`] does this for
 /// every folder it writes into; a file that does not belong to m16ib is never touched.
 pub fn clean_stale(dir: &Path) -> Result<Cleaned> {
-    let mut cleaned = Cleaned::default();
     let parent = dir.parent().map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p });
+    clean_folders(parent, dir)
+}
+
+/// [`clean_stale`] of `dir` alone: its journals, temporaries and backups, not its parent's
+/// (what `m16ib clean DIR` does, DIR and each folder in it in turn). Fails when `dir`
+/// cannot be read.
+pub fn clean_stale_in(dir: &Path) -> Result<Cleaned> {
+    fs::read_dir(dir).map_err(|source| Error::Io { action: "read the folder", path: dir.to_path_buf(), source })?;
+    clean_folders(None, dir)
+}
+
+/// Rolls back the journals of `parent` (if any) and `dir`, then removes `dir`'s leftovers.
+fn clean_folders(parent: Option<&Path>, dir: &Path) -> Result<Cleaned> {
+    let mut cleaned = Cleaned::default();
     for d in parent.into_iter().chain([dir]) {
         for (path, kind) in stale(d) {
             if kind == "jnl" {
@@ -444,6 +457,18 @@ fn relative(jdir: &Path, path: &Path) -> PathBuf {
 fn write_journal(jdir: &Path, entries: &[Entry]) -> Result<PathBuf> {
     let started = start_time(std::process::id()).map_or(String::new(), |t| format!(" started={t}"));
     let mut text = format!("{JOURNAL_HEADER}{started}\n");
+    // What a roll-back will act on (`recover`): the targets in the journal's folder and the
+    // folders directly in it, nothing else, so that no journal can reach beyond them.
+    if let Some(e) = entries.iter().find(|e| !journal_path(&relative(jdir, &e.target))) {
+        return Err(Error::invalid(
+            "outputs",
+            e.target.display(),
+            format!(
+                "lies outside {} and the folders in it: a set of outputs is written into one folder",
+                jdir.display()
+            ),
+        ));
+    }
     for e in entries {
         let backup = e.backup.as_ref().map_or("-".to_string(), |b| hex(&relative(jdir, b)));
         text += &format!("{} {} {backup}\n", hex(&relative(jdir, &e.target)), hex(&relative(jdir, &e.tmp)));
@@ -487,12 +512,30 @@ fn recover(jdir: &Path, path: &Path) -> io::Result<()> {
     }
     let bad = || io::Error::new(io::ErrorKind::InvalidData, "malformed journal line");
     let mut entries = Vec::new();
+    let foreign = || {
+        io::Error::new(
+            io::ErrorKind::InvalidData,
+            "names a file outside its folder, or a temporary or backup m16ib does not make: not m16ib's; left alone",
+        )
+    };
     for line in lines {
         let f: Vec<&str> = line.split(' ').collect();
         let [target, tmp, backup] = f[..] else { return Err(bad()) };
-        let at = |s: &str| unhex(s).map(|p| jdir.join(p)).ok_or_else(bad);
-        let backup = if backup == "-" { None } else { Some(at(backup)?) };
-        entries.push(Entry { target: at(target)?, tmp: at(tmp)?, backup });
+        let rel = |s: &str| unhex(s).ok_or_else(bad);
+        let (target, tmp) = (rel(target)?, rel(tmp)?);
+        let backup = if backup == "-" { None } else { Some(rel(backup)?) };
+        // Only what a commit of m16ib records: its targets in the journal's folder (or one
+        // folder down), each temporary and backup an m16ib name beside its target.
+        let plain = |p: &Path| -> PathBuf { p.components().filter(|c| *c != std::path::Component::CurDir).collect() };
+        let beside = |p: &Path| {
+            journal_path(p)
+                && plain(p).parent() == plain(&target).parent()
+                && p.file_name().and_then(|n| n.to_str()).and_then(own_name).is_some()
+        };
+        if !journal_path(&target) || !beside(&tmp) || !backup.as_deref().is_none_or(beside) {
+            return Err(foreign());
+        }
+        entries.push(Entry { target: jdir.join(target), tmp: jdir.join(tmp), backup: backup.map(|b| jdir.join(b)) });
     }
     roll_back(&entries);
     for e in &entries {
@@ -500,6 +543,32 @@ fn recover(jdir: &Path, path: &Path) -> io::Result<()> {
     }
     fs::remove_file(path)?;
     sync_dir(jdir)
+}
+
+/// A process id as m16ib writes it: decimal digits, no sign, no leading zero.
+fn plain_pid(s: &str) -> Option<u32> {
+    let plain = !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit()) && (s == "0" || !s.starts_with('0'));
+    plain.then(|| s.parse().ok()).flatten()
+}
+
+/// (kind, pid) of a name exactly as [`name`] makes them, `.m16ib-PID-RANDOM.kind` with
+/// RANDOM 16 lowercase hex digits and kind `tmp`, `bak` or `jnl`; `None` for any other name.
+fn own_name(n: &str) -> Option<(&'static str, u32)> {
+    let (id, kind) = n.strip_prefix(PREFIX)?.rsplit_once('.')?;
+    let kind = ["tmp", "bak", "jnl"].into_iter().find(|k| *k == kind)?;
+    let (pid, random) = id.split_once('-')?;
+    let hex = random.len() == 16 && random.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'));
+    hex.then_some(())?;
+    Some((kind, plain_pid(pid)?))
+}
+
+/// A journal's path as recorded: relative to the journal's folder, a file there or in a
+/// folder directly in it (`plots/fig05.png`), with no `..`, root or prefix. Anything else
+/// is not a journal m16ib wrote, and is never acted on.
+fn journal_path(rel: &Path) -> bool {
+    use std::path::Component;
+    let parts: Vec<_> = rel.components().filter(|c| *c != Component::CurDir).collect();
+    !parts.is_empty() && parts.len() <= 2 && parts.iter().all(|c| matches!(c, Component::Normal(_)))
 }
 
 /// The leftovers in `dir` of processes that are gone: (path, kind) with kind
@@ -511,18 +580,15 @@ fn stale(dir: &Path) -> Vec<(PathBuf, &'static str)> {
     for entry in read.flatten() {
         let file_name = entry.file_name();
         let Some(n) = file_name.to_str() else { continue };
-        let found = if let Some(rest) = n.strip_prefix(PREFIX) {
-            let (id, kind) = rest.rsplit_once('.').unwrap_or((rest, ""));
-            let kind = ["tmp", "bak", "jnl"].into_iter().find(|k| *k == kind);
-            let pid = id.split_once('-').and_then(|(p, r)| (r.len() == 16).then_some(p)).and_then(|p| p.parse().ok());
-            kind.zip(pid)
+        let found = if n.starts_with(PREFIX) {
+            own_name(n)
         } else {
             // `.lift.csv.1234.tmp`, as m16ib wrote them before these names.
             n.strip_prefix('.')
                 .and_then(|r| r.strip_suffix(".tmp"))
                 .and_then(|r| r.rsplit_once('.'))
                 .filter(|(target, _)| dir.join(target).is_file())
-                .and_then(|(_, pid)| pid.parse().ok())
+                .and_then(|(_, pid)| plain_pid(pid))
                 .map(|pid| ("tmp", pid))
         };
         if let Some((kind, pid)) = found {
