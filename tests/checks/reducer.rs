@@ -126,6 +126,10 @@ fn a_phase_at_rest_adds_nothing_to_the_average_load() {
     let c = reducer_load(&d, 0, &t, &qd, &tau, 0.0);
     assert_eq!((c.mean_torque, c.life_h), (None, None));
     assert_eq!(c.life_reason, Some("the joint does not move"));
+    // A load of rounding size is no load: no life of 1e66 h.
+    let (t, qd, tau) = phases(&[(1.0, 10.0 * rpm, 1e-18)]);
+    let n = reducer_load(&d, 0, &t, &qd, &tau, 0.0);
+    assert_eq!((n.life_h, n.life_reason), (None, Some("the joint carries no load while it moves")));
 }
 
 #[test]
@@ -230,14 +234,19 @@ fn the_drives_file_s_reducer_keys_are_strict() {
         ok.replace("[6000, 6000, null, 7000", "[6000, null, null, 7000"),
         &["reducer_rated_life_h", "joint 2", "all four"],
     );
-    refused(ok.replace("[15, 15, null", "[15, 0, null"), &["reducer_rated_speed_rpm", "joint 2", "> 0"]);
+    refused(ok.replace("[15, 15, null", "[15, 0, null"), &["reducer_rated_speed_rpm", "joint 2", "[1e-3, 9.5e6] rpm"]);
+    refused(ok.replace("[15, 15, null", "[15, 5e-324, null"), &["reducer_rated_speed_rpm", "joint 2"]);
+    refused(
+        ok.replace("[2500, null, 900", "[2500, null, 1e-300"),
+        &["reducer_peak_torque_nm", "joint 3", "[1e-3, 1e15] N·m"],
+    );
     refused(ok.replace("[15, 15, null", "[15, -3, null"), &["reducer_rated_speed_rpm", "joint 2"]);
     refused(ok.replace("[15, 15, null", "[15, 1e999, null"), &["reducer_rated_speed_rpm", "joint 2"]);
-    refused(ok.replace("[1000, 1000, null", "[1000, 1e308, null"), &["reducer_rated_torque_nm", "joint 2", "at most"]);
     refused(
-        ok.replace("[6000, 6000, null", "[6000, 1e300, null"),
-        &["reducer_rated_life_h", "joint 2", "at most 1e9 h"],
+        ok.replace("[1000, 1000, null", "[1000, 1e308, null"),
+        &["reducer_rated_torque_nm", "joint 2", "1e15", "1e308 must"],
     );
+    refused(ok.replace("[6000, 6000, null", "[6000, 1e300, null"), &["reducer_rated_life_h", "joint 2", "[1, 1e9] h"]);
     refused(ok.replace("[15, 15, null", "[15, \"15\", null"), &["reducer_rated_speed_rpm", "joint 2"]);
     refused(
         ok.replace("[2500, null, 900, null, null, null]", "[2500, null, 900, null, null]"),
@@ -250,6 +259,11 @@ fn the_drives_file_s_reducer_keys_are_strict() {
     refused(
         ok.replace(" }", r#", "reducer_type": ["rv", "rv", null, "harmonic", null, null] }"#),
         &["reducer_type", "twice"],
+    );
+    // An average limit needs the maker's formula, so the type.
+    refused(
+        format!(r#"{{ {base}, "reducer_average_torque_nm": [null, null, 5, null, null, null] }}"#),
+        &["reducer_average_torque_nm", "joint 3", "reducer_type"],
     );
     // A type alone asks for a life the file cannot give.
     refused(
@@ -265,7 +279,7 @@ fn the_drives_file_s_reducer_keys_are_strict() {
 
 #[test]
 fn service_patterns_outside_a_day_and_a_year_are_refused_by_name() {
-    for (h, d) in [(25.0, 240.0), (16.0, 400.0), (0.0, 240.0), (16.0, -1.0), (f64::NAN, 240.0)] {
+    for (h, d) in [(25.0, 240.0), (16.0, 400.0), (0.0, 240.0), (16.0, -1.0), (f64::NAN, 240.0), (1e-300, 1e-300)] {
         let e = Service::new(h, d).unwrap_err().to_string();
         assert!(e.contains("service"), "{e}");
     }

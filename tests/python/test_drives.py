@@ -163,6 +163,9 @@ def numpy_reducer_lives(d, traj, dwell):
             continue
         p = 10 / 3 if d.reducer_type[i] == "rv" else 3.0
         tm = (np.trapezoid(n * torque**p, t) / travel) ** (1 / p)
+        if tm <= 1e-9:  # rounding noise: no load, no life (docs/reducer-life.md)
+            lives.append(None)
+            continue
         rated_speed = d.reducer_rated_speed_rpm[i] * rpm
         if d.reducer_type[i] == "rv":
             life = d.reducer_rated_life_h[i] * rated_speed / (travel / t[-1]) * (d.reducer_rated_torque_nm[i] / tm) ** p
@@ -184,7 +187,7 @@ def test_reducer_lives_agree_with_numpy_and_the_cli(drives, tmp_path):
     for i, life in enumerate(numpy_reducer_lives(drives, traj, 5.0)):
         got = r["joints"][i]["life_h"]
         if life is None:
-            assert got is None and r["joints"][i]["life_reason"] == "the joint does not move"
+            assert got is None and r["joints"][i]["life_reason"] in ("the joint does not move", "the joint carries no load while it moves")
         else:
             assert got == pytest.approx(life, rel=1e-9), i
     run_cli("lift", "--drives", EXAMPLE, "--dwell", "5", "--service", "16,240", "--no-mcap", "--no-plots", "--out", tmp_path)

@@ -153,7 +153,7 @@ pub struct DrivesArgs {
     pub life_target: f64,
 }
 
-/// `--service HOURS_PER_DAY,DAYS_PER_YEAR`: hours in (0, 24], days in (0, 366].
+/// `--service HOURS_PER_DAY,DAYS_PER_YEAR`: hours in [0.1, 24], days in [1, 366].
 fn service(s: &str) -> Result<Service, String> {
     let [h, d] = vector(s, "HOURS_PER_DAY,DAYS_PER_YEAR")?;
     Service::new(h, d).map_err(|e| match e {

@@ -40,13 +40,17 @@
 //! average input speed, N·|θ̇| and N·N_m (RV) or n_in (strain wave), against the
 //! allowed maximum and average input speeds.
 //!
-//! A joint that does not move (∫ n dt = 0) or carries no load (T_m = 0) has no
-//! finite life: `life_h` is `None` with the reason, never an infinity or a division
+//! A joint that does not move (∫ n dt = 0) or carries no load (T_m ≤ [`NO_LOAD_NM`],
+//! rounding noise) has no finite life: `life_h` is `None` with the reason, never an infinity or a division
 //! by zero.
 
 use crate::dynamics::motor::STANDSTILL_RAD_S;
 use crate::math::consts::NJ;
 use crate::model::drives::{Drives, Reducer, ReducerKind};
+
+/// An average torque at or below this (N·m) is no load: rounding noise of a joint that
+/// carries nothing (the report's joint 6 under a point payload, ~1e-18 N·m).
+pub const NO_LOAD_NM: f64 = 1e-9;
 
 /// What a reducer check compares.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -186,7 +190,7 @@ pub fn reducer_load(drives: &Drives, i: usize, t: &[f64], qd: &[f64], tau: &[f64
     (load.life_h, load.life_reason) = match (r.life_data(), load.mean_torque) {
         (None, _) => (None, Some("no life data (reducer_type, rated torque, rated speed and rated life)")),
         (Some(_), None) => (None, Some("the joint does not move")),
-        (Some(_), Some(tm)) if tm <= 0.0 => (None, Some("the joint carries no load while it moves")),
+        (Some(_), Some(tm)) if tm <= NO_LOAD_NM => (None, Some("the joint carries no load while it moves")),
         (Some((kind, rated_torque, rated_speed, rated_life)), Some(tm)) => {
             let life = match kind {
                 ReducerKind::Rv => {

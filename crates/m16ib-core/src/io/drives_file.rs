@@ -39,7 +39,7 @@ use std::path::Path;
 use crate::io::input::{read_bounded, MAX_SETTINGS_BYTES};
 use crate::io::json_table::parse_table_with_words;
 use crate::math::consts::NJ;
-use crate::math::error::{Error, Result};
+use crate::math::error::{Error, Number, Result};
 use crate::model::drives::{Drives, ReducerKind};
 
 /// The keys of the drives file besides `comment`.
@@ -133,7 +133,7 @@ pub fn parse_drives(text: &str) -> Result<Drives> {
         let row = rows.iter().find(|r| r.key == key);
         return Err(match row {
             Some(r) if r.values[j].is_none() => r.error(j, domain),
-            Some(r) => r.error(j, format!("{} {domain}", r.values[j].map_or("null".into(), |x| x.to_string()))),
+            Some(r) => r.error(j, format!("{} {domain}", r.values[j].map_or("null".into(), |x| Number(x).to_string()))),
             None => Error::parse(1, format!("`{key}`: joint {}: {domain}", j + 1)),
         });
     }

@@ -75,20 +75,20 @@ pub struct Summary {
 /// How the cell runs: the cycle repeats back to back for so many hours a day, days a year.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Service {
-    /// Hours of operation per day, in (0, 24].
+    /// Hours of operation per day, in [0.1, 24].
     pub hours_per_day: f64,
-    /// Days of operation per year, in (0, 366].
+    /// Days of operation per year, in [1, 366].
     pub days_per_year: f64,
 }
 
 impl Service {
-    /// The pattern, checked: hours in (0, 24], days in (0, 366]; the error names `--service`.
+    /// The pattern, checked: hours in [0.1, 24], days in [1, 366]; the error names `--service`.
     pub fn new(hours_per_day: f64, days_per_year: f64) -> Result<Service> {
-        if !(hours_per_day > 0.0 && hours_per_day <= 24.0) {
-            return Err(Error::invalid("service", hours_per_day, "hours per day must lie in (0, 24]"));
+        if !(0.1..=24.0).contains(&hours_per_day) {
+            return Err(Error::invalid("service", hours_per_day, "hours per day must lie in [0.1, 24]"));
         }
-        if !(days_per_year > 0.0 && days_per_year <= 366.0) {
-            return Err(Error::invalid("service", days_per_year, "days per year must lie in (0, 366]"));
+        if !(1.0..=366.0).contains(&days_per_year) {
+            return Err(Error::invalid("service", days_per_year, "days per year must lie in [1, 366]"));
         }
         Ok(Service { hours_per_day, days_per_year })
     }

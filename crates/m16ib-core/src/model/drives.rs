@@ -219,16 +219,37 @@ impl Drives {
         for key in 0..8 {
             for (j, r) in self.reducer.iter().enumerate() {
                 let (name, v) = r.numbers()[key];
-                let (bound, domain) = if name.ends_with("_rpm") {
-                    (MAX_SPEED * 60.0 / std::f64::consts::TAU, "must be > 0 and at most 9.5e6 rpm (or null: not given)")
+                let (low, high, domain) = if name.ends_with("_rpm") {
+                    (
+                        1e-3,
+                        MAX_SPEED * 60.0 / std::f64::consts::TAU,
+                        "must lie in [1e-3, 9.5e6] rpm (or null: not given)",
+                    )
                 } else if name.ends_with("_h") {
-                    (MAX_LIFE_H, "must be > 0 and at most 1e9 h (or null: not given)")
+                    (1.0, MAX_LIFE_H, "must lie in [1, 1e9] h (or null: not given)")
                 } else {
-                    (MAX_TORQUE, "must be > 0 and at most 1e15 N·m (or null: not given)")
+                    (1e-3, MAX_TORQUE, "must lie in [1e-3, 1e15] N·m (or null: not given)")
                 };
-                if v.is_some_and(|x| !(positive(x) && x <= bound)) {
+                if v.is_some_and(|x| !(low..=high).contains(&x)) {
                     return Some((name, j, domain));
                 }
+            }
+        }
+        // The averages are the maker's (exponent 10/3 for RV, 3 for strain wave): their limits need the type.
+        for (j, r) in self.reducer.iter().enumerate() {
+            if r.kind.is_none() && r.average_torque.is_some() {
+                return Some((
+                    "reducer_average_torque_nm",
+                    j,
+                    "needs reducer_type: the average torque is the maker's formula",
+                ));
+            }
+            if r.kind.is_none() && r.average_input_speed.is_some() {
+                return Some((
+                    "reducer_average_input_speed_rpm",
+                    j,
+                    "needs reducer_type: the average speed is the maker's formula",
+                ));
             }
         }
         self.reducer.iter().enumerate().find_map(|(j, r)| {
