@@ -26,10 +26,12 @@ __all__ = [
     "Trajectory",
     "Drives",
     "Payload",
+    "PayloadEstimate",
     "lift",
     "read_trj",
     "simulate",
     "dynamics",
+    "identify_payload",
     "retime",
     "sweep",
     "sweep_grid",
@@ -67,6 +69,45 @@ class Payload:
     def com(self) -> _F64Array: ...
     @property
     def inertia(self) -> _F64Array: ...
+
+@final
+class PayloadEstimate:
+    """The payload identified from a log (identify_payload), SI, com and inertia in F7, each with one σ."""
+
+    @property
+    def mass(self) -> float: ...
+    @property
+    def com(self) -> _F64Array: ...
+    @property
+    def inertia(self) -> _F64Array: ...
+    @property
+    def mass_std(self) -> float: ...
+    @property
+    def com_std(self) -> _F64Array: ...
+    @property
+    def inertia_std(self) -> _F64Array:
+        """σ of IXX, IYY, IZZ, IXY, IXZ, IYZ (kg·m²)."""
+    @property
+    def parameters(self) -> _F64Array:
+        """π = (m, m·c_x, m·c_y, m·c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz about O7)."""
+    @property
+    def parameters_std(self) -> _F64Array: ...
+    @property
+    def friction(self) -> _F64Array | None:
+        """(6, 4): viscous, Coulomb and their σ per joint (friction=True), else None."""
+    @property
+    def condition_number(self) -> float: ...
+    @property
+    def residual_rms(self) -> _F64Array: ...
+    @property
+    def physical(self) -> bool: ...
+    @property
+    def violations(self) -> list[str]: ...
+    @property
+    def samples(self) -> int: ...
+    @property
+    def payload(self) -> Payload:
+        """The estimate as a Payload; ValueError when it is no real body."""
 
 @final
 class Robot:
@@ -176,6 +217,8 @@ class Robot:
         """q, qd, qdd (6,) or (N, 6) in rad, rad/s, rad/s² -> τ (6,) or (N, 6) in N·m."""
     def inverse_dynamics(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> Dynamics:
         """As rnea, with every member's state."""
+    def payload_regressor(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _F64Array:
+        """Y_p (6, 10) or (N, 6, 10): a payload of parameters π (Pinocchio's order, about O7 in F7) adds Y_p·π."""
     def mass_matrix(self, q: _ArrayLike) -> _F64Array:
         """q (6,) or (N, 6) rad -> M(θ) (6, 6) or (N, 6, 6) in kg·m² (joint side), exactly symmetric."""
     def nonlinear_effects(self, q: _ArrayLike, qd: _ArrayLike) -> _F64Array:
@@ -422,6 +465,20 @@ def simulate(
 ) -> Trajectory:
     """Applies traj.tau to traj.robot under a PD loop (kp N·m/rad, kd N·m·s/rad; default critically damped at
     10 Hz), ABA + RK4 with substeps steps per sample; returns the simulated run with err (N, 6) = q_ref − q (rad)."""
+
+def identify_payload(
+    robot: Robot,
+    q: _ArrayLike,
+    tau: _ArrayLike,
+    *,
+    qd: _ArrayLike | None = None,
+    qdd: _ArrayLike | None = None,
+    dt: float | None = None,
+    friction: bool = False,
+    known_mass: float | None = None,
+) -> PayloadEstimate:
+    """The payload from logged q (N, 6) and measured tau (N, 6), the robot modelled without it; qd and qdd
+    given, or derived from q with dt. ValueError names a motion that does not excite a parameter."""
 
 def dynamics(
     traj_or_path: Trajectory | _PathLike,

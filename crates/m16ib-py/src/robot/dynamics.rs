@@ -1,6 +1,7 @@
 //! `Robot`'s dynamics: the Newton–Euler recursion (torques and every member's state),
 //! the mass matrix, h(θ, θ̇), g(θ), and the forward dynamics two ways.
 
+use m16ib_core::dynamics::regressor::NP;
 use m16ib_core::{NJ, NM};
 use nalgebra::Vector6;
 use pyo3::exceptions::PyMemoryError;
@@ -113,6 +114,35 @@ impl PyRobot {
             }
         };
         PyDynamics::from_flat(py, n, &flat)
+    }
+
+    /// The payload regressor Y_p(θ, θ̇, θ̈): a payload of parameters π (Pinocchio's
+    /// order: m, m·c_x, m·c_y, m·c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz about the flange
+    /// origin, in the flange frame) adds the torques Y_p·π, whatever payload this robot carries.
+    ///
+    /// Args: as `rnea`: q, qd, qdd of shape (6,) or (N, 6).
+    ///
+    /// Returns:
+    ///     (6, 10) or (N, 6, 10) Y_p (N·m per unit of each parameter).
+    fn payload_regressor<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.robot.check_dynamics().map_err(core_error)?;
+        self.map_states(
+            py,
+            [("q", q), ("qd", qd), ("qdd", qdd)],
+            "payload_regressor",
+            &[NJ, NP],
+            |r, [q, qd, qdd]| {
+                let y = r.payload_regressor(q, qd, qdd);
+                std::array::from_fn::<f64, { NJ * NP }, _>(|k| y[(k / NP, k % NP)])
+            },
+            None,
+        )
     }
 
     /// Joint-space inertia matrix M(θ) (composite-rigid-body algorithm), payload included.
