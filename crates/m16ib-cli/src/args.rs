@@ -42,6 +42,9 @@ pub enum Command {
     /// The lift's envelope: `lift` at every point of a payload × height × time grid (on every
     /// core), one row per point in DIR/sweep.csv, and heat maps of feasibility and peak torque.
     Sweep(crate::commands::sweep::SweepArgs),
+    /// The payload the arm carried along a log of joint angles and measured torques (least
+    /// squares with error bars): DIR/STEM.payload.json.
+    Identify(crate::commands::identify::IdentifyArgs),
     /// Remove what killed runs left in output folders (hidden temporaries and backups) and
     /// roll back their unfinished commits, naming each (every run also does this where it writes).
     Clean(crate::commands::clean::CleanArgs),

@@ -11,6 +11,7 @@ mod dynamics;
 mod faults;
 mod golden;
 mod hostile;
+mod identify;
 mod ik;
 mod live;
 mod retime;

@@ -317,3 +317,67 @@ fn violations(mass: f64, inertia: &Matrix3<f64>) -> Vec<String> {
     }
     v
 }
+
+/// `STEM.payload.json`: the estimate for scripts, SI units, the centre of mass and the
+/// inertia in F7 (the inertia about the centre of mass as IXX, IYY, IZZ, IXY, IXZ, IYZ, the
+/// order of `--payload-inertia`), `std` one standard deviation of each. Fails, writing
+/// nothing, on a figure that is not finite.
+///
+/// ```text
+/// { "format": "m16ib-payload", "version": 1, "robot": …, "samples": …,
+///   "mass_kg": …, "com_m": [x, y, z], "inertia_kgm2": [IXX, IYY, IZZ, IXY, IXZ, IYZ],
+///   "std": { "mass_kg": …, "com_m": […], "inertia_kgm2": […] },
+///   "parameters": […10], "parameters_std": […10],   π: m, m·c, I about O7 (I_xx, I_xy, I_yy, I_xz, I_yz, I_zz)
+///   "condition_number": …, "residual_rms_nm": […6], "physical": true | false, "violations": […],
+///   "friction": null | [ { "joint": 1, "viscous_nms_per_rad": …, "coulomb_nm": …,
+///                          "viscous_std": …, "coulomb_std": … }, … ] }
+/// ```
+pub fn to_json_string(e: &PayloadEstimate, robot: &Robot) -> Result<String> {
+    let i = &e.inertia;
+    let figures: Vec<f64> = [e.mass, e.mass_std, e.condition_number]
+        .into_iter()
+        .chain(e.com.iter().copied())
+        .chain(e.com_std.iter().copied())
+        .chain(i.iter().copied())
+        .chain(e.inertia_std)
+        .chain(e.parameters)
+        .chain(e.parameters_std)
+        .chain(e.residual_rms)
+        .collect();
+    if figures.iter().any(|x| !x.is_finite()) {
+        return Err(Error::invalid("payload", "the estimate", "is not finite; nothing is written"));
+    }
+    let friction = e.friction.map(|f| {
+        f.iter()
+            .enumerate()
+            .map(|(j, v)| {
+                serde_json::json!({ "joint": j + 1, "viscous_nms_per_rad": v[0], "coulomb_nm": v[1], "viscous_std": v[2], "coulomb_std": v[3] })
+            })
+            .collect::<Vec<_>>()
+    });
+    let doc = serde_json::json!({
+        "format": "m16ib-payload",
+        "version": 1,
+        "robot": robot.names().robot,
+        "samples": e.samples,
+        "mass_kg": e.mass,
+        "com_m": [e.com.x, e.com.y, e.com.z],
+        "inertia_kgm2": [i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 1)], i[(0, 2)], i[(1, 2)]],
+        "std": {
+            "mass_kg": e.mass_std,
+            "com_m": [e.com_std.x, e.com_std.y, e.com_std.z],
+            "inertia_kgm2": e.inertia_std,
+        },
+        "parameters": e.parameters,
+        "parameters_std": e.parameters_std,
+        "condition_number": e.condition_number,
+        "residual_rms_nm": e.residual_rms,
+        "physical": e.physical,
+        "violations": e.violations,
+        "friction": friction,
+    });
+    let mut text = serde_json::to_string_pretty(&doc)
+        .map_err(|err| Error::invalid("payload", "JSON", format!("could not be encoded: {err}")))?;
+    text.push('\n');
+    Ok(text)
+}

@@ -1,0 +1,144 @@
+//! `m16ib identify`: the payload a robot carried along a log of joint angles and
+//! measured torques ([`m16ib_core::jobs::identify`]), with error bars, as
+//! `DIR/STEM.payload.json`.
+
+use clap::Args;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use m16ib_core::jobs::dynamics::{dynamics, read_trajectory, SampleRates};
+use m16ib_core::jobs::identify::{identify_payload, to_json_string, IdentifySpec};
+use m16ib_core::math::choice::Choice;
+use m16ib_core::{Error, Result};
+
+use crate::args::{choice, finite_f64, RobotArgs};
+use crate::outputs;
+use crate::robot_arg::load_robot;
+
+#[derive(Debug, Args)]
+pub struct IdentifyArgs {
+    /// The log: a CSV with lift.csv's columns t, q1…q6, qd1…qd6, qdd1…qdd6 and tau1…tau6, the
+    /// torques measured (N·m, joint side), sampled uniformly.
+    #[arg(long, value_name = "FILE.csv")]
+    pub log: PathBuf,
+    /// The robot without the payload: a URDF, a DH robot file or a built-in robot's name
+    /// (default: the M-16iB).
+    #[arg(long = "robot", value_name = "FILE.urdf|FILE.json|NAME")]
+    pub urdf: Option<PathBuf>,
+    /// With a URDF --robot: the link the chain starts from.
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub base_link: Option<String>,
+    /// With a URDF --robot: the link whose frame is the flange F_7.
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub tip_link: Option<String>,
+    /// Joint rates and accelerations: the log's own qd and qdd columns (`file`), or derived
+    /// from its angles (`central`: second-order differences, which amplify noise in q).
+    #[arg(long, value_parser = choice::<SampleRates>(), default_value = "file")]
+    pub rates: SampleRates,
+    /// Also estimate each joint's viscous and Coulomb friction.
+    #[arg(long)]
+    pub friction: bool,
+    /// The payload's mass when it is known (kg): only its centre of mass and inertia are estimated.
+    #[arg(long, value_name = "KG", value_parser = finite_f64, allow_hyphen_values = true)]
+    pub known_mass: Option<f64>,
+    /// Output folder (created if needed); receives STEM.payload.json.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+}
+
+pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
+    let started = Instant::now();
+    let robot_args = RobotArgs {
+        urdf: a.urdf.clone(),
+        base_link: a.base_link.clone(),
+        tip_link: a.tip_link.clone(),
+        mass: 0.0,
+        payload_com: None,
+        payload_inertia: None,
+    };
+    let (robot, _) = load_robot(&robot_args, false)?;
+    let stem = outputs::stem_of(&a.log, "log")?;
+    let log = read_trajectory(&a.log)?;
+    if log.tau.len() != log.len() {
+        return Err(Error::invalid(
+            "log",
+            a.log.display(),
+            "has no tau1…tau6 columns: the measured torques are needed",
+        ));
+    }
+    let rated = dynamics(&robot, &log, a.rates)?;
+    let spec = IdentifySpec { friction: a.friction, known_mass: a.known_mass };
+    let e = identify_payload(&robot, &rated.q, &rated.qd, &rated.qdd, &log.tau, &spec)?;
+    let json = to_json_string(&e, &robot)?;
+    let computed = started.elapsed();
+    let written = outputs::write_files(&a.out, &[(format!("{stem}.payload.json"), json.into_bytes())], &[])?;
+
+    say!(
+        "m16ib identify: {}, {} samples at dt {} s, {} rates, robot '{}' without payload",
+        a.log.display(),
+        e.samples,
+        log.dt,
+        a.rates.name(),
+        robot.names().robot
+    );
+    let i = &e.inertia;
+    say!(
+        "mass            {:12.6} ± {:.6} kg{}",
+        e.mass,
+        e.mass_std,
+        if a.known_mass.is_some() { " (given)" } else { "" }
+    );
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        say!("com {axis}           {:12.6} ± {:.6} m", e.com[k], e.com_std[k]);
+    }
+    for (k, (name, v)) in [
+        ("IXX", i[(0, 0)]),
+        ("IYY", i[(1, 1)]),
+        ("IZZ", i[(2, 2)]),
+        ("IXY", i[(0, 1)]),
+        ("IXZ", i[(0, 2)]),
+        ("IYZ", i[(1, 2)]),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        say!("inertia {name}     {v:12.6} ± {:.6} kg·m² (about the centre of mass, F7 axes)", e.inertia_std[k]);
+    }
+    if let Some(f) = e.friction {
+        for (j, v) in f.iter().enumerate() {
+            say!(
+                "joint {} friction: viscous {:.6} ± {:.6} N·m·s/rad, Coulomb {:.6} ± {:.6} N·m",
+                j + 1,
+                v[0],
+                v[2],
+                v[1],
+                v[3]
+            );
+        }
+    }
+    say!(
+        "condition number {:.4e}; residual RMS (N·m) {}",
+        e.condition_number,
+        e.residual_rms.iter().map(|r| format!("{r:.4}")).collect::<Vec<_>>().join(" ")
+    );
+    if e.physical {
+        say!(
+            "a physical body: use it as --mass {} --payload-com {},{},{} --payload-inertia {},{},{},{},{},{}",
+            e.mass,
+            e.com.x,
+            e.com.y,
+            e.com.z,
+            i[(0, 0)],
+            i[(1, 1)],
+            i[(2, 2)],
+            i[(0, 1)],
+            i[(0, 2)],
+            i[(1, 2)]
+        );
+    } else {
+        say!("no real body has these parameters: {}", e.violations.join("; "));
+    }
+    outputs::say_paths(&written, started, computed, "identifying");
+    Ok(ExitCode::SUCCESS)
+}

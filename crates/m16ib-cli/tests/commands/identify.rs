@@ -1,0 +1,108 @@
+//! `m16ib identify` on a log written here: the torques of the report-form recursion with a
+//! known payload along a multi-sine motion, in lift.csv's format; and logs it must refuse.
+
+use crate::support::{json, m16ib, s};
+use m16ib_core::dynamics::rnea::rnea;
+use m16ib_core::{io::csv::to_csv_string, Payload, Robot, Trajectory};
+use nalgebra::{Matrix3, Vector3, Vector6};
+
+fn log(noise: bool) -> String {
+    let bare = Robot::m16ib(0.0);
+    let inertia = Matrix3::new(0.08, 0.01, -0.005, 0.01, 0.06, 0.004, -0.005, 0.004, 0.05);
+    let loaded = bare.with_payload(Payload::new(7.0, Vector3::new(0.05, -0.02, 0.12), inertia).unwrap());
+    let (n, dt) = (4001, 0.002);
+    let mut traj = Trajectory { dt, ..Default::default() };
+    let q0 = Vector6::from_fn(|i, _| 0.5 * (bare.q_min()[i] + bare.q_max()[i]));
+    let amp = [0.5, 0.3, 0.3, 1.2, 0.9, 1.4];
+    let mut seed = 12345u64;
+    for k in 0..n {
+        let t = k as f64 * dt;
+        let (mut q, mut qd, mut qdd) = (q0, Vector6::zeros(), Vector6::zeros());
+        for i in 0..6 {
+            for l in 1..=3 {
+                let (w, ph, a) =
+                    (l as f64 * std::f64::consts::TAU / 4.0, 0.7 * (i * l) as f64, amp[i] / (2.0 * l as f64));
+                q[i] += a * (w * t + ph).sin();
+                qd[i] += a * w * (w * t + ph).cos();
+                qdd[i] -= a * w * w * (w * t + ph).sin();
+            }
+        }
+        let mut tau = rnea(&loaded, &q, &qd, &qdd);
+        if noise {
+            // Uniform noise of ±0.5 N·m (a small generator of its own).
+            tau = tau.map(|x| {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                x + ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+            });
+        }
+        traj.t.push(t);
+        traj.q.push(q);
+        traj.qd.push(qd);
+        traj.qdd.push(qdd);
+        traj.tau.push(tau);
+    }
+    to_csv_string(&traj)
+}
+
+#[test]
+fn identify_writes_the_payload_with_its_error_bars() {
+    let dir = scratch!("identify");
+    for noise in [false, true] {
+        let path = dir.join(if noise { "noisy.csv" } else { "exact.csv" });
+        std::fs::write(&path, log(noise)).unwrap();
+        let out = dir.join("out");
+        let o = m16ib(&["identify", "--log", s(&path), "--out", s(&out)]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(stdout.contains("a physical body: use it as --mass"), "{stdout}");
+        let stem = path.file_stem().unwrap().to_str().unwrap();
+        let j = json(&out.join(format!("{stem}.payload.json")));
+        assert_eq!((j["format"].as_str(), j["samples"].as_u64()), (Some("m16ib-payload"), Some(4001)));
+        let (tol_m, tol_c, tol_i) = if noise { (0.07, 2e-3, 8e-3) } else { (1e-7, 1e-9, 1e-9) };
+        assert!((j["mass_kg"].as_f64().unwrap() - 7.0).abs() < tol_m, "{}", j["mass_kg"]);
+        for (k, c) in [0.05, -0.02, 0.12].iter().enumerate() {
+            assert!((j["com_m"][k].as_f64().unwrap() - c).abs() < tol_c, "{}", j["com_m"]);
+        }
+        for (k, v) in [0.08, 0.06, 0.05, 0.01, -0.005, 0.004].iter().enumerate() {
+            assert!((j["inertia_kgm2"][k].as_f64().unwrap() - v).abs() < tol_i, "{}", j["inertia_kgm2"]);
+        }
+        assert_eq!(j["physical"], true);
+        assert!(j["std"]["mass_kg"].as_f64().unwrap() > 0.0);
+    }
+    // A known mass is kept; friction is estimated (none in the log: near zero).
+    let path = dir.join("exact.csv");
+    let out = dir.join("known");
+    let o = m16ib(&["identify", "--log", s(&path), "--known-mass", "7", "--friction", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j = json(&out.join("exact.payload.json"));
+    assert_eq!((j["mass_kg"].as_f64(), j["std"]["mass_kg"].as_f64()), (Some(7.0), Some(0.0)));
+    assert!(j["friction"][5]["viscous_nms_per_rad"].as_f64().unwrap().abs() < 1e-6, "{}", j["friction"]);
+}
+
+#[test]
+fn logs_that_cannot_identify_a_payload_are_refused_and_nothing_is_written() {
+    let dir = scratch!("identify_refused");
+    let out = dir.join("out");
+    // The report's lift: a straight line, slow: it does not excite the inertia.
+    let plan = dir.join("plan");
+    assert!(m16ib(&["lift", "--no-mcap", "--no-plots", "--out", s(&plan)]).status.success());
+    let o = m16ib(&["identify", "--log", s(&plan.join("lift.csv")), "--out", s(&out)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("does not excite") && err.contains("I_"), "{err}");
+    // A log without torques, a .trj (angles only), a bad known mass.
+    let angles = dir.join("angles.csv");
+    std::fs::write(&angles, "t,q1,q2,q3,q4,q5,q6\n0,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n0.2,0,0,0,0,0,0\n0.3,0,0,0,0,0,0\n")
+        .unwrap();
+    let o = m16ib(&["identify", "--log", s(&angles), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("tau1"), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = m16ib(&["identify", "--log", s(&plan.join("lift.trj")), "--out", s(&out)]);
+    assert_ne!(o.status.code(), Some(0));
+    let o = m16ib(&["identify", "--log", s(&plan.join("lift.csv")), "--known-mass", "-2", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("known-mass"));
+    let o = m16ib(&["identify", "--log", s(&dir.join("missing.csv")), "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(!out.exists(), "a refused log wrote {}", out.display());
+}
