@@ -70,7 +70,7 @@ pub fn payload_of_parameters(pi: &SMatrix<f64, NP, 1>) -> Option<(f64, Vector3<f
     Some((m, c, i_o - m * (Matrix3::identity() * c.dot(&c) - c * c.transpose())))
 }
 
-/// [ω]×: the matrix of ω × ·.
+/// The cross-product matrix of ω: `cross(ω)·x = ω × x`.
 fn cross(w: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
 }
