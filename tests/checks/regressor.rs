@@ -97,3 +97,32 @@ fn the_parameters_round_trip() {
     assert!((pi - expected).amax() < 1e-15, "{pi}");
     assert!(payload_of_parameters(&SMatrix::zeros()).is_none());
 }
+
+#[test]
+fn the_joint_torque_regressor_times_every_body_s_parameters_is_rnea() {
+    // Y·(π_1 … π_6) for the links, plus the payload's Y_p·π_7: the whole τ of the report's
+    // recursion, on the DH arm and on the same arm read from its URDF (other frames).
+    use m16ib_core::dynamics::regressor::body_parameters;
+    let mut rng = Rng(99);
+    let dh = Robot::m16ib(0.0).with_payload(random_payload(&mut rng));
+    let urdf = Robot::from_urdf_str(&to_urdf_string(&Robot::m16ib(0.0)), None, None, random_payload(&mut rng)).unwrap();
+    for robot in [&dh, &urdf] {
+        let pi = SMatrix::<f64, 60, 1>::from_fn(|r, _| body_parameters(&robot.members()[r / NP])[r % NP]);
+        let payload = body_parameters(&robot.members()[6]);
+        for _ in 0..100 {
+            let (q, qd, qdd) = (rng.joints(robot, 0.9), rng.vector6(2.0), rng.vector6(8.0));
+            let tau =
+                robot.joint_torque_regressor(&q, &qd, &qdd) * pi + robot.payload_regressor(&q, &qd, &qdd) * payload;
+            let reference = rnea(robot, &q, &qd, &qdd);
+            assert!((tau - reference).amax() < 1e-10 * reference.amax().max(1.0), "{tau} vs {reference}");
+        }
+        // Column blocks act on their own joint and those before it only.
+        let (q, qd, qdd) = (rng.joints(robot, 0.9), rng.vector6(2.0), rng.vector6(8.0));
+        let y = robot.joint_torque_regressor(&q, &qd, &qdd);
+        for i in 0..6 {
+            for j in (i + 1)..6 {
+                assert!(y.fixed_view::<1, NP>(j, NP * i).amax() == 0.0, "body {} moves joint {}", i + 1, j + 1);
+            }
+        }
+    }
+}

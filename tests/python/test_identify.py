@@ -111,3 +111,33 @@ def test_identify_payload_refuses_what_cannot_be_identified():
     assert not e.physical and any(v.startswith("m > 0") for v in e.violations)
     with pytest.raises(ValueError, match="no real body"):
         e.payload  # noqa: B018
+
+
+def test_the_joint_torque_regressor_is_pinocchio_s(rng, tmp_path):
+    # The arm read from its URDF: m16ib's frame F_{i+1} of link i's parameters and Pinocchio's
+    # joint frame i share the origin O_i and differ by the rotation of the placement M_i.
+    pin = pytest.importorskip("pinocchio", reason="Pinocchio (pip install pin) is not installed")
+    urdf = tmp_path / "m16ib.urdf"
+    run_cli("urdf", "-o", urdf)
+    model = pin.buildModelFromUrdf(str(urdf))
+    data = model.createData()
+    robot = m16ib.Robot.from_urdf(urdf, payload=0.0)
+    placements = [model.jointPlacements[i + 1] for i in range(1, 6)] + [model.frames[model.getFrameId("tool0")].placement]
+
+    def mapping(m):
+        rot = pin.SE3(m.rotation, np.zeros(3))
+        base = np.array([1.0, 0, 0, 0, 1.0, 0, 1.0, 0, 0, 1.0])
+
+        def act(pi):
+            return rot.act(pin.Inertia.FromDynamicParameters(pi)).toDynamicParameters()
+
+        return np.column_stack([act(base + np.eye(10)[k]) - act(base) for k in range(10)])
+
+    maps = [mapping(m) for m in placements]
+    for _ in range(10):
+        q = rng.uniform(robot.q_min, robot.q_max)
+        qd, qdd = rng.normal(size=6), rng.normal(scale=5, size=6)
+        ours = robot.joint_torque_regressor(q, qd, qdd)
+        ref = pin.computeJointTorqueRegressor(model, data, q, qd, qdd)
+        for i in range(6):
+            np.testing.assert_allclose(ours[:, 10 * i : 10 * i + 10], ref[:, 10 * i : 10 * i + 10] @ maps[i], rtol=1e-9, atol=1e-9)

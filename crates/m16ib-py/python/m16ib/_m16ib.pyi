@@ -217,6 +217,8 @@ class Robot:
         """q, qd, qdd (6,) or (N, 6) in rad, rad/s, rad/s² -> τ (6,) or (N, 6) in N·m."""
     def inverse_dynamics(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> Dynamics:
         """As rnea, with every member's state."""
+    def joint_torque_regressor(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _F64Array:
+        """Y (6, 60) or (N, 6, 60) of the six links: τ_links = Y·(π_1…π_6), π_i about O_i in F_{i+1} axes."""
     def payload_regressor(self, q: _ArrayLike, qd: _ArrayLike, qdd: _ArrayLike) -> _F64Array:
         """Y_p (6, 10) or (N, 6, 10): a payload of parameters π (Pinocchio's order, about O7 in F7) adds Y_p·π."""
     def mass_matrix(self, q: _ArrayLike) -> _F64Array:

@@ -145,6 +145,36 @@ impl PyRobot {
         )
     }
 
+    /// The joint-torque regressor of the six links: τ of the links is Y·(π_1, …, π_6), π_i
+    /// link i's ten parameters about O_i in F_{i+1} axes (the report's frame of its ρ_i and
+    /// I_i), in the order of `payload_regressor`; the payload and the rotors are not in it.
+    ///
+    /// Args: as `rnea`.
+    ///
+    /// Returns:
+    ///     (6, 60) or (N, 6, 60) Y.
+    fn joint_torque_regressor<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        const W: usize = NJ * NP;
+        self.robot.check_dynamics().map_err(core_error)?;
+        self.map_states(
+            py,
+            [("q", q), ("qd", qd), ("qdd", qdd)],
+            "joint_torque_regressor",
+            &[NJ, W],
+            |r, [q, qd, qdd]| {
+                let y = r.joint_torque_regressor(q, qd, qdd);
+                std::array::from_fn::<f64, { NJ * W }, _>(|k| y[(k / W, k % W)])
+            },
+            None,
+        )
+    }
+
     /// Joint-space inertia matrix M(θ) (composite-rigid-body algorithm), payload included.
     ///
     /// Args:
