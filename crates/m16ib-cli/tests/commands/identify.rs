@@ -99,9 +99,11 @@ fn logs_that_cannot_identify_a_payload_are_refused_and_nothing_is_written() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("tau1"), "{}", String::from_utf8_lossy(&o.stderr));
     let o = m16ib(&["identify", "--log", s(&plan.join("lift.trj")), "--out", s(&out)]);
     assert_ne!(o.status.code(), Some(0));
-    let o = m16ib(&["identify", "--log", s(&plan.join("lift.csv")), "--known-mass", "-2", "--out", s(&out)]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("known-mass"));
+    for mass in ["-2", "1e308"] {
+        let o = m16ib(&["identify", "--log", s(&plan.join("lift.csv")), "--known-mass", mass, "--out", s(&out)]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("known-mass"), "{}", String::from_utf8_lossy(&o.stderr));
+    }
     let o = m16ib(&["identify", "--log", s(&dir.join("missing.csv")), "--out", s(&out)]);
     assert_eq!(o.status.code(), Some(1));
     assert!(!out.exists(), "a refused log wrote {}", out.display());

@@ -26,7 +26,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 
 use crate::dynamics::motor::STANDSTILL_RAD_S;
 use crate::dynamics::regressor::{payload_of_parameters, NP};
-use crate::math::consts::NJ;
+use crate::math::consts::{MAX_MASS, NJ};
 use crate::math::error::{Error, Result};
 use crate::model::robot::Robot;
 
@@ -135,8 +135,8 @@ pub fn identify_payload(
         return Err(Error::invalid("log", format!("{n} samples"), "θ, θ̇, θ̈ and τ need one row each per sample"));
     }
     if let Some(m) = spec.known_mass {
-        if !(m.is_finite() && m > 0.0) {
-            return Err(Error::invalid("known-mass", m, "must be a mass > 0 (kg)"));
+        if !(m > 0.0 && m <= MAX_MASS) {
+            return Err(Error::invalid("known-mass", m, format!("must be a mass in (0, {MAX_MASS:e}] kg")));
         }
     }
     let names = unknown_names(spec);
