@@ -104,10 +104,8 @@ pub fn reducer_life_figure(robot: &Robot, reducers: &Reducers) -> Result<Figure>
     c.rect(snap(l), snap(top), snap(r), snap(bot), BLACK);
     labels(&mut c, l, r);
     c.text_up("use of the limit (%)", l - 50.0, 0.5 * (top + bot), Font::Small, SUBTLE);
-    let names: Vec<String> =
-        ReducerQuantity::ALL.iter().map(|q| q.name().trim_start_matches("reducer_").replace('_', " ")).collect();
     let entries: Vec<(&str, Rgb, &[f64], bool)> =
-        names.iter().enumerate().map(|(k, n)| (n.as_str(), COLORS[k], &[][..], true)).collect();
+        ReducerQuantity::ALL.iter().enumerate().map(|(k, q)| (q.words(), COLORS[k], &[][..], true)).collect();
     if uses.iter().any(|u| !u.is_empty()) {
         legend(&mut c, l + 8.0, top + 8.0, &entries);
     } else {

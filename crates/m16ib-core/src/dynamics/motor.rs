@@ -28,7 +28,7 @@ use crate::model::drives::Drives;
 pub const STANDSTILL_RAD_S: f64 = 1e-9;
 
 /// sign(ω) with sign(ω) = 0 at standstill (|ω| ≤ [`STANDSTILL_RAD_S`]).
-fn sign(w: f64) -> f64 {
+pub(crate) fn sign(w: f64) -> f64 {
     if w > STANDSTILL_RAD_S {
         1.0
     } else if w < -STANDSTILL_RAD_S {

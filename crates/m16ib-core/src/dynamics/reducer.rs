@@ -88,6 +88,17 @@ impl ReducerQuantity {
         }
     }
 
+    /// Its words in messages and figures: `peak torque`, `average input speed`, …
+    pub fn words(self) -> &'static str {
+        match self {
+            ReducerQuantity::PeakTorque => "peak torque",
+            ReducerQuantity::MomentaryTorque => "momentary torque",
+            ReducerQuantity::AverageTorque => "average torque",
+            ReducerQuantity::PeakInputSpeed => "peak input speed",
+            ReducerQuantity::AverageInputSpeed => "average input speed",
+        }
+    }
+
     /// Whether it is a speed (rad/s) rather than a torque (N·m).
     pub fn is_speed(self) -> bool {
         matches!(self, ReducerQuantity::PeakInputSpeed | ReducerQuantity::AverageInputSpeed)

@@ -24,7 +24,7 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 
-use crate::dynamics::motor::STANDSTILL_RAD_S;
+use crate::dynamics::motor::sign;
 use crate::dynamics::regressor::{payload_of_parameters, NP};
 use crate::math::consts::{MAX_MASS, NJ};
 use crate::math::error::{Error, Result};
@@ -99,9 +99,8 @@ fn rows(
     }
     if spec.friction {
         for i in 0..NJ {
-            let sign = if qd[i].abs() <= STANDSTILL_RAD_S { 0.0 } else { qd[i].signum() };
             block[(i, NP - skip + 2 * i)] = qd[i];
-            block[(i, NP - skip + 2 * i + 1)] = sign;
+            block[(i, NP - skip + 2 * i + 1)] = sign(qd[i]);
         }
     }
     (block, dtau)

@@ -110,8 +110,14 @@ impl fmt::Display for ReducerExceeded {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let c = &self.check;
         let (unit, k) = if c.quantity.is_speed() { ("rpm", 60.0 / std::f64::consts::TAU) } else { ("N·m", 1.0) };
-        let what = c.quantity.name().trim_start_matches("reducer_").replace('_', " ");
-        write!(f, "reducer {} {what}: {:.4} {unit}, limit {:.4} {unit}", self.joint, c.value * k, c.limit * k)
+        write!(
+            f,
+            "reducer {} {}: {:.4} {unit}, limit {:.4} {unit}",
+            self.joint,
+            c.quantity.words(),
+            c.value * k,
+            c.limit * k
+        )
     }
 }
 
@@ -457,10 +463,7 @@ impl fmt::Display for Reducers {
             let kind = j.kind.map_or("-", |k| k.name());
             let binding = j.checks.iter().flatten().max_by(|a, b| a.utilisation().total_cmp(&b.utilisation()));
             let (check, usage) = binding.map_or(("-".to_string(), "-".to_string()), |c| {
-                (
-                    c.quantity.name().trim_start_matches("reducer_").to_string(),
-                    format!("{:.1}%", 100.0 * c.utilisation()),
-                )
+                (c.quantity.words().replace(' ', "_"), format!("{:.1}%", 100.0 * c.utilisation()))
             });
             // Hours and years as read off a catalogue: plain up to 10⁵, else in e-notation.
             let big = |x: Option<f64>| match x {

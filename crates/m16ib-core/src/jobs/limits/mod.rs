@@ -153,7 +153,7 @@ impl fmt::Display for Limit {
                 write!(f, "motor {j} {what}")
             }
             Limit::Reducer(j, q) => {
-                write!(f, "reducer {j} {}", q.name().trim_start_matches("reducer_").replace('_', " "))
+                write!(f, "reducer {j} {}", q.words())
             }
         }
     }
