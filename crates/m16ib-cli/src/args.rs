@@ -50,9 +50,10 @@ pub enum Command {
     Clean(crate::commands::clean::CleanArgs),
 }
 
-/// `--robot`, `--base-link`, `--tip-link` and `--mass`, shared by `lift`, `dynamics` and `simulate`.
-#[derive(Debug, Args)]
-pub struct RobotArgs {
+/// `--robot`, `--base-link` and `--tip-link`: the arm without its payload (every command
+/// that loads a robot).
+#[derive(Debug, Args, Clone)]
+pub struct ChainArgs {
     /// The robot: a URDF file with a chain of six revolute/continuous joints from its root
     /// link to its tip link, a DH robot file (.json: its DH table, standard or modified, and
     /// link inertias; see examples/robots/m16ib.json), or the name of a built-in robot (default: the report's M-16iB,
@@ -66,6 +67,14 @@ pub struct RobotArgs {
     /// the most joints; `tool0` wins a tie).
     #[arg(long, value_name = "LINK", requires = "urdf")]
     pub tip_link: Option<String>,
+}
+
+/// The arm ([`ChainArgs`]) and its payload (`--mass`, `--payload-com`, `--payload-inertia`),
+/// shared by `lift`, `dynamics`, `simulate` and `retime`.
+#[derive(Debug, Args)]
+pub struct RobotArgs {
+    #[command(flatten)]
+    pub chain: ChainArgs,
     /// Payload mass (kg), at the flange (F_7; a URDF robot's tip link) or at --payload-com,
     /// added to whatever the URDF already carries there (one rigid body).
     #[arg(long, value_name = "KG", default_value_t = 2.0, value_parser = finite_f64, allow_hyphen_values = true)]

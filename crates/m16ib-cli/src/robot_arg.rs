@@ -31,7 +31,7 @@ pub fn payload(args: &RobotArgs) -> Result<Payload> {
 /// Errors name the file and what is wrong with it.
 pub fn load_robot(args: &RobotArgs, strict: bool) -> Result<(Robot, Option<Preset>)> {
     let (robot, preset) = load_kinematics(args)?;
-    if let (None, Some(path)) = (&preset, &args.urdf) {
+    if let (None, Some(path)) = (&preset, &args.chain.urdf) {
         robot.check_dynamics().map_err(|e| Error::invalid("robot", path.display(), e.to_string()))?;
     }
     check_inertias(&robot, strict)?;
@@ -41,8 +41,8 @@ pub fn load_robot(args: &RobotArgs, strict: bool) -> Result<(Robot, Option<Prese
 /// [`load_robot`] without the checks of the inertial data: for commands that use only the
 /// kinematics, a URDF without `<inertial>` elements is fine.
 pub fn load_kinematics(args: &RobotArgs) -> Result<(Robot, Option<Preset>)> {
-    let (base, tip) = (args.base_link.as_deref(), args.tip_link.as_deref());
-    robot_from(args.urdf.as_deref(), base, tip, payload(args)?)
+    let c = &args.chain;
+    robot_from(c.urdf.as_deref(), c.base_link.as_deref(), c.tip_link.as_deref(), payload(args)?)
 }
 
 /// The robot of `--robot PATH|NAME` (`None`: the default preset) carrying

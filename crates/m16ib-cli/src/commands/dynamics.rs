@@ -64,6 +64,7 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
         traj.dt,
         a.rates.name(),
         a.robot
+            .chain
             .urdf
             .as_ref()
             .filter(|_| preset.is_none())

@@ -12,7 +12,7 @@ use m16ib_core::jobs::identify::{identify_payload, to_json_string, IdentifySpec}
 use m16ib_core::math::choice::Choice;
 use m16ib_core::{Error, Result};
 
-use crate::args::{choice, finite_f64, RobotArgs};
+use crate::args::{choice, finite_f64, ChainArgs, RobotArgs};
 use crate::outputs;
 use crate::robot_arg::load_robot;
 
@@ -22,16 +22,9 @@ pub struct IdentifyArgs {
     /// torques measured (N·m, joint side), sampled uniformly.
     #[arg(long, value_name = "FILE.csv")]
     pub log: PathBuf,
-    /// The robot without the payload: a URDF, a DH robot file or a built-in robot's name
-    /// (default: the M-16iB).
-    #[arg(long = "robot", value_name = "FILE.urdf|FILE.json|NAME")]
-    pub urdf: Option<PathBuf>,
-    /// With a URDF --robot: the link the chain starts from.
-    #[arg(long, value_name = "LINK", requires = "urdf")]
-    pub base_link: Option<String>,
-    /// With a URDF --robot: the link whose frame is the flange F_7.
-    #[arg(long, value_name = "LINK", requires = "urdf")]
-    pub tip_link: Option<String>,
+    /// The robot, modelled without the payload.
+    #[command(flatten)]
+    pub chain: ChainArgs,
     /// Joint rates and accelerations: the log's own qd and qdd columns (`file`), or derived
     /// from its angles (`central`: second-order differences, which amplify noise in q).
     #[arg(long, value_parser = choice::<SampleRates>(), default_value = "file")]
@@ -49,14 +42,7 @@ pub struct IdentifyArgs {
 
 pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
     let started = Instant::now();
-    let robot_args = RobotArgs {
-        urdf: a.urdf.clone(),
-        base_link: a.base_link.clone(),
-        tip_link: a.tip_link.clone(),
-        mass: 0.0,
-        payload_com: None,
-        payload_inertia: None,
-    };
+    let robot_args = RobotArgs { chain: a.chain.clone(), mass: 0.0, payload_com: None, payload_inertia: None };
     let (robot, _) = load_robot(&robot_args, false)?;
     let stem = outputs::stem_of(&a.log, "log")?;
     let log = read_trajectory(&a.log)?;

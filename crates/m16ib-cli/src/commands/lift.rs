@@ -182,7 +182,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
         a.rates.name()
     );
     if preset.is_none() {
-        if let Some(path) = &a.robot.urdf {
+        if let Some(path) = &a.robot.chain.urdf {
             say!("robot '{}' from {}", robot.names().robot, path.display());
         }
     }

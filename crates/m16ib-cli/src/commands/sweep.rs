@@ -20,7 +20,7 @@ use m16ib_core::{model::presets, Error, Result};
 use m16ib_viz::{heat_map_png, HeatMap};
 use nalgebra::{Vector3, Vector6};
 
-use crate::args::{inertia6, vec3, DrivesArgs, LimitsArgs, PathArgs, RobotArgs};
+use crate::args::{inertia6, vec3, ChainArgs, DrivesArgs, LimitsArgs, PathArgs, RobotArgs};
 use crate::commands::lift::DEFAULT_TIME;
 use crate::outputs;
 use crate::robot_arg::{load_robot, payload, robot_from};
@@ -43,15 +43,8 @@ pub struct SweepArgs {
     pub time: String,
     #[command(flatten)]
     pub path: PathArgs,
-    /// The robot, as for `lift --robot`.
-    #[arg(long = "robot", value_name = "FILE.urdf|FILE.json|NAME")]
-    pub urdf: Option<PathBuf>,
-    /// With a URDF --robot: the link the chain starts from.
-    #[arg(long, value_name = "LINK", requires = "urdf")]
-    pub base_link: Option<String>,
-    /// With a URDF --robot: the link whose frame is the flange F_7.
-    #[arg(long, value_name = "LINK", requires = "urdf")]
-    pub tip_link: Option<String>,
+    #[command(flatten)]
+    pub chain: ChainArgs,
     /// The payload's centre of mass in F_7 (m), as for `lift`.
     #[arg(long, value_name = "X,Y,Z", value_parser = vec3, allow_hyphen_values = true)]
     pub payload_com: Option<[f64; 3]>,
@@ -118,9 +111,7 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
         (Axis::parse("mass", &a.mass)?, Axis::parse("height", &a.height)?, Times::parse(&a.time)?);
     // One robot per mass, each as `lift --mass` loads it.
     let args = |m: f64| RobotArgs {
-        urdf: a.urdf.clone(),
-        base_link: a.base_link.clone(),
-        tip_link: a.tip_link.clone(),
+        chain: a.chain.clone(),
         mass: m,
         payload_com: a.payload_com,
         payload_inertia: a.payload_inertia,
@@ -129,8 +120,9 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
     let (robot, preset) = load_robot(&args(first), false)?;
     let mut robots = vec![robot];
     for &m in &mass.0[1..] {
-        let (base, tip) = (a.base_link.as_deref(), a.tip_link.as_deref());
-        robots.push(robot_from(a.urdf.as_deref(), base, tip, payload(&args(m))?)?.0);
+        let c = &a.chain;
+        robots
+            .push(robot_from(c.urdf.as_deref(), c.base_link.as_deref(), c.tip_link.as_deref(), payload(&args(m))?)?.0);
     }
     let limits = verdict::load(&LimitsArgs { limits: a.limits.clone(), strict: false }, &robots[0])?;
     let drives = verdict::load_drives(&a.drives)?;
