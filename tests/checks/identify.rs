@@ -1,44 +1,52 @@
 //! Payload identification on torques made by a second formulation (the report's
-//! recursion as printed, `dynamics::rnea::rnea`, with the true payload), along a
-//! multi-sine motion of all six joints: exact data give the truth; noisy data give
+//! recursion as printed, `dynamics::rnea::rnea`, with the true payload), along
+//! m16ib's own excitation of all six joints: exact data give the truth; noisy data give
 //! estimates within the stated tolerances whose standard deviations cover the
 //! errors; a motion that cannot identify the payload is refused by name.
 
 use m16ib_checks::Rng;
 use m16ib_core::dynamics::rnea::rnea;
+use m16ib_core::jobs::excite::{excite, ExciteSpec};
 use m16ib_core::jobs::identify::{identify_payload, IdentifySpec};
+use m16ib_core::jobs::limits::Limits;
 use m16ib_core::{Payload, Robot};
 use nalgebra::{Matrix3, Vector3, Vector6};
+
+/// The joints FANUC's procedure and `m16ib excite` move by default.
+const WRIST: [bool; 6] = [false, false, false, true, true, true];
 
 fn truth() -> Payload {
     let inertia = Matrix3::new(0.08, 0.01, -0.005, 0.01, 0.06, 0.004, -0.005, 0.004, 0.05);
     Payload::new(7.0, Vector3::new(0.05, -0.02, 0.12), inertia).unwrap()
 }
 
-/// A finite Fourier series per joint (three harmonics of a 4 s period, over 8 s; 4001 samples
-/// make a 500 Hz log), θ, θ̇, θ̈
-/// exact; within the joint ranges and speeds.
-fn excitation(robot: &Robot, n: usize) -> [Vec<Vector6<f64>>; 3] {
-    let w = std::f64::consts::TAU / 4.0;
-    let amp = [0.5, 0.3, 0.3, 1.2, 0.9, 1.4];
-    let q0 = Vector6::from_fn(|i, _| 0.5 * (robot.q_min()[i] + robot.q_max()[i]));
-    let (mut q, mut qd, mut qdd) = (vec![], vec![], vec![]);
-    for k in 0..n {
-        let t = 8.0 * k as f64 / (n - 1) as f64;
-        let (mut a, mut b, mut c) = (q0, Vector6::zeros(), Vector6::zeros());
-        for i in 0..6 {
-            for l in 1..=3 {
-                let (lw, phase, share) = (l as f64 * w, 0.7 * (i * l) as f64, amp[i] / (2.0 * l as f64));
-                a[i] += share * (lw * t + phase).sin();
-                b[i] += share * lw * (lw * t + phase).cos();
-                c[i] -= share * lw * lw * (lw * t + phase).sin();
-            }
-        }
-        q.push(a);
-        qd.push(b);
-        qdd.push(c);
+/// m16ib's own excitation ([`excite`]) of the `joints` over 10 s in `n` samples, θ, θ̇, θ̈
+/// exact; within the joint ranges, speeds and moderate accelerations.
+fn excitation(robot: &Robot, n: usize, joints: [bool; 6]) -> [Vec<Vector6<f64>>; 3] {
+    let limits = Limits {
+        qdd_max: [Some(3.0), Some(3.0), Some(4.0), Some(8.0), Some(8.0), Some(10.0)],
+        ..Limits::from_robot(robot)
+    };
+    let spec = ExciteSpec {
+        joints,
+        q0: Vector6::new(0.2, -0.1, 0.3, 0.0, 0.4, 0.0),
+        dt: 10.0 / (n - 1) as f64,
+        evaluations: 200,
+        ..Default::default()
+    };
+    let e = excite(robot, &spec, &limits).unwrap().traj;
+    assert_eq!(e.len(), n);
+    [e.q, e.qd, e.qdd]
+}
+
+/// sign(θ̇), 0 at standstill (|θ̇| ≤ 1e-9 rad/s: a joint at rest does not slide; the motion
+/// starts and ends at rest).
+fn coulomb_sign(qd: f64) -> f64 {
+    if qd.abs() > 1e-9 {
+        qd.signum()
+    } else {
+        0.0
     }
-    [q, qd, qdd]
 }
 
 /// Standard normal draws (Box–Muller).
@@ -51,7 +59,7 @@ fn gauss(rng: &mut Rng) -> f64 {
 fn exact_torques_give_the_true_payload() {
     let bare = Robot::m16ib(0.0);
     let loaded = bare.with_payload(truth());
-    let [q, qd, qdd] = excitation(&bare, 501);
+    let [q, qd, qdd] = excitation(&bare, 501, [true; 6]);
     let tau: Vec<_> = (0..q.len()).map(|k| rnea(&loaded, &q[k], &qd[k], &qdd[k])).collect();
     for known_mass in [None, Some(7.0)] {
         let e =
@@ -71,11 +79,12 @@ fn exact_torques_give_the_true_payload() {
 fn friction_is_identified_beside_the_payload() {
     let bare = Robot::m16ib(0.0);
     let loaded = bare.with_payload(truth());
-    let [q, qd, qdd] = excitation(&bare, 501);
+    let [q, qd, qdd] = excitation(&bare, 501, [true; 6]);
     let (b, tc) = ([12.0, 15.0, 8.0, 2.0, 1.5, 1.0], [20.0, 25.0, 10.0, 3.0, 2.0, 1.5]);
     let tau: Vec<_> = (0..q.len())
         .map(|k| {
-            rnea(&loaded, &q[k], &qd[k], &qdd[k]) + Vector6::from_fn(|i, _| b[i] * qd[k][i] + tc[i] * qd[k][i].signum())
+            rnea(&loaded, &q[k], &qd[k], &qdd[k])
+                + Vector6::from_fn(|i, _| b[i] * qd[k][i] + tc[i] * coulomb_sign(qd[k][i]))
         })
         .collect();
     let e = identify_payload(&bare, &q, &qd, &qdd, &tau, &IdentifySpec { friction: true, known_mass: None }).unwrap();
@@ -97,7 +106,7 @@ fn noisy_torques_give_estimates_whose_error_bars_cover_the_errors() {
     let bare = Robot::m16ib(0.0);
     let t = truth();
     let loaded = bare.with_payload(t);
-    let [q, qd, qdd] = excitation(&bare, 4001);
+    let [q, qd, qdd] = excitation(&bare, 4001, WRIST);
     let clean: Vec<_> = (0..q.len()).map(|k| rnea(&loaded, &q[k], &qd[k], &qdd[k])).collect();
     let quantised: Vec<_> = q.iter().map(|v| v.map(|x| (x / 1e-5).round() * 1e-5)).collect();
     let truth_of = |e: &m16ib_core::jobs::identify::PayloadEstimate| {
@@ -155,7 +164,7 @@ fn a_motion_that_cannot_identify_the_payload_is_refused_by_name() {
 fn torques_of_the_wrong_sign_give_a_result_reported_as_no_real_body() {
     let bare = Robot::m16ib(0.0);
     let loaded = bare.with_payload(truth());
-    let [q, qd, qdd] = excitation(&bare, 301);
+    let [q, qd, qdd] = excitation(&bare, 301, WRIST);
     // The payload's part with its sign flipped: a negative mass.
     let tau: Vec<_> =
         (0..q.len()).map(|k| 2.0 * bare.rnea(&q[k], &qd[k], &qdd[k]) - rnea(&loaded, &q[k], &qd[k], &qdd[k])).collect();

@@ -7,6 +7,7 @@ mod architecture;
 mod choices;
 mod drives;
 mod dynamics;
+mod excite;
 mod fast_paths;
 mod files;
 mod forward_dynamics;

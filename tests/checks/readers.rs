@@ -4,6 +4,7 @@
 use m16ib_core::io::trj::{parse_trj, read_trj, MAX_POINTS};
 use m16ib_core::jobs::lift::{lift, LiftSpec};
 use m16ib_core::{io::csv, io::trj, Error, Robot, Trajectory};
+use nalgebra::Vector6;
 
 const ROW: &str = "1.951302704 -0.883049799 -2.258167628 -2.761086164 1.571145357 -3.141452841 1.000000000";
 
@@ -144,6 +145,51 @@ fn a_csv_header_prefix_gives_a_trajectory_without_the_later_columns() {
     }
 }
 
+/// A log's columns are found by name: any order, any of the optional blocks (here the
+/// measured torques without rates) reads to the same trajectory as lift.csv's order.
+#[test]
+fn csv_columns_in_any_order_read_to_the_same_trajectory() {
+    let traj = Trajectory {
+        dt: 0.5,
+        t: vec![0.0, 0.5, 1.0],
+        q: (0..3).map(|k| Vector6::from_fn(|i, _| 0.1 * (i + k) as f64)).collect(),
+        tau: (0..3).map(|k| Vector6::from_fn(|i, _| -3.0 * (i * k) as f64 + 0.25)).collect(),
+        ..Default::default()
+    };
+    // lift.csv's t, q and tau columns, shuffled by a fixed permutation and re-joined.
+    let names: Vec<String> = std::iter::once("t".to_string())
+        .chain((1..=6).map(|i| format!("q{i}")))
+        .chain((1..=6).map(|i| format!("tau{i}")))
+        .collect();
+    let rows: Vec<Vec<f64>> = (0..3)
+        .map(|k| {
+            std::iter::once(traj.t[k]).chain(traj.q[k].iter().copied()).chain(traj.tau[k].iter().copied()).collect()
+        })
+        .collect();
+    let order: Vec<usize> = (0..13).map(|c| (c * 5 + 3) % 13).collect();
+    let csv_text = |nan_at: Option<(usize, usize)>| {
+        let mut text = order.iter().map(|&c| names[c].as_str()).collect::<Vec<_>>().join(", ") + "\n";
+        for (k, r) in rows.iter().enumerate() {
+            let field = |(f, &c): (usize, &usize)| {
+                if nan_at == Some((k, f)) {
+                    "NaN".to_string()
+                } else {
+                    r[c].to_string()
+                }
+            };
+            text += &(order.iter().enumerate().map(field).collect::<Vec<_>>().join(",") + "\n");
+        }
+        text
+    };
+    let back = csv::parse_csv(&csv_text(None)).unwrap();
+    assert_eq!((back.t, back.q, back.tau, back.dt), (traj.t, traj.q, traj.tau, traj.dt));
+    assert!(back.qd.is_empty() && back.qdd.is_empty());
+    // A value's error names the file's own column, not lift.csv's.
+    let (line, reason) = refusal(csv::parse_csv(&csv_text(Some((1, 2)))));
+    assert_eq!(line, 3);
+    assert!(reason.contains(&format!("column 3 ({}) is NaN", names[order[2]])), "{reason}");
+}
+
 #[track_caller]
 fn csv_refused(text: &str, line: usize, mention: &str) {
     let (l, reason) = refusal(csv::parse_csv(text));
@@ -158,8 +204,12 @@ fn every_malformed_csv_names_its_line() {
     let ok = format!("{h}\n{}{}{}", row(0.0), row(0.5), row(1.0));
     assert_eq!(csv::parse_csv(&ok).unwrap().dt, 0.5);
     csv_refused("", 1, "empty file");
-    csv_refused(&ok.replace("q3", "theta3"), 1, "column 4 is `theta3`, expected `q3`");
-    csv_refused(&ok.replace(h, "t,q1,q2,q3,q4,q5,q6,qd1"), 1, "has 8 columns");
+    csv_refused(&ok.replace("q3", "theta3"), 1, "column 4 is `theta3`, not a column m16ib knows");
+    csv_refused(&ok.replace(h, "t,q1,q2,q3,q4,q5,q6,qd1"), 1, "no column `qd2`: a header with any of them");
+    csv_refused(&ok.replace("q3", "q2"), 1, "column 4 `q2` repeats column 3");
+    csv_refused(&ok.replace("q3", "tau3"), 1, "no column `q3`: a trajectory needs all six");
+    csv_refused(&ok.replace("t,", "time,"), 1, "column 1 is `time`");
+    csv_refused(&ok.replace(h, "q1,q2,q3,q4,q5,q6"), 1, "no column `t`");
     csv_refused(&ok.replace(h, "t;q1;q2;q3;q4;q5;q6"), 1, "column 1");
     csv_refused(&format!("{h}\n"), 2, "no rows");
     csv_refused(&format!("{h}\n{}", row(0.0)), 2, "single row");

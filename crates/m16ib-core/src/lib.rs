@@ -90,6 +90,7 @@
 //! |  | [`retime`](jobs::retime) | the fastest motion along a trajectory's path (TOPP-RA) |
 //! |  | [`simulate`](jobs::simulate) | the torques applied: forward dynamics, PD loop, RK4 |
 //! |  | [`sweep`](jobs::sweep) | the lift's envelope over a mass × height × time grid, on every core |
+//! |  | [`excite`](jobs::excite) | the motion for identification: a Fourier series of least condition number |
 //! |  | [`identify`](jobs::identify) | the payload from logged torques: weighted least squares with error bars |
 //!
 //! Conventions: SI units and radians; frames as in the report (F_i carries

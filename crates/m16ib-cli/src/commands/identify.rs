@@ -18,17 +18,18 @@ use crate::robot_arg::load_robot;
 
 #[derive(Debug, Args)]
 pub struct IdentifyArgs {
-    /// The log: a CSV with lift.csv's columns t, q1…q6, qd1…qd6, qdd1…qdd6 and tau1…tau6, the
-    /// torques measured (N·m, joint side), sampled uniformly.
+    /// The log: a CSV with columns t, q1…q6 and tau1…tau6, the torques measured (N·m, joint
+    /// side), sampled uniformly; qd1…qd6 and qdd1…qdd6 optional; in any order (lift.csv's names).
     #[arg(long, value_name = "FILE.csv")]
     pub log: PathBuf,
     /// The robot, modelled without the payload.
     #[command(flatten)]
     pub chain: ChainArgs,
     /// Joint rates and accelerations: the log's own qd and qdd columns (`file`), or derived
-    /// from its angles (`central`: second-order differences, which amplify noise in q).
-    #[arg(long, value_parser = choice::<SampleRates>(), default_value = "file")]
-    pub rates: SampleRates,
+    /// from its angles (`central`: second-order differences, which amplify noise in q)
+    /// [default: `file` when the log has qd and qdd, else `central`].
+    #[arg(long, value_parser = choice::<SampleRates>())]
+    pub rates: Option<SampleRates>,
     /// Also estimate each joint's viscous and Coulomb friction.
     #[arg(long)]
     pub friction: bool,
@@ -53,7 +54,19 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
             "has no tau1…tau6 columns: the measured torques are needed",
         ));
     }
-    let rated = dynamics(&robot, &log, a.rates)?;
+    let rates = a.rates.unwrap_or(if log.qd.len() == log.len() && log.qdd.len() == log.len() {
+        SampleRates::Given
+    } else {
+        SampleRates::Central
+    });
+    if rates != SampleRates::Given {
+        eprintln!(
+            "warning: the joint rates and accelerations are derived from the logged angles ({} differences): \
+             noise in q is amplified by 1/dt and 1/dt²; log qd and qdd, or filter q, when the estimate scatters",
+            rates.name()
+        );
+    }
+    let rated = dynamics(&robot, &log, rates)?;
     let spec = IdentifySpec { friction: a.friction, known_mass: a.known_mass };
     let e = identify_payload(&robot, &rated.q, &rated.qd, &rated.qdd, &log.tau, &spec)?;
     let json = to_json_string(&e, &robot)?;
@@ -65,7 +78,7 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
         a.log.display(),
         e.samples,
         log.dt,
-        a.rates.name(),
+        rates.name(),
         robot.names().robot
     );
     let i = &e.inertia;

@@ -5,9 +5,11 @@
 //! `tau_motor1..tau_motor6,speed_motor1..speed_motor6` after them (N·m and rad/s,
 //! motor side: [`crate::dynamics::motor`]).
 //!
-//! [`parse_csv`] reads such a file back strictly: the header must be that
-//! line or a prefix of it ending after q6, qd6, qdd6, tau6 or speed_motor6 (so
-//! `t,q1..q6` alone is a trajectory without rates); every row holds as many finite numbers as the
+//! [`parse_csv`] reads such a file back strictly, its columns found by name in any
+//! order: `t` and `q1..q6` are needed, and any of the other blocks (`qd`, `qdd`,
+//! `tau`, `tau_motor`, `speed_motor`) whole or not at all, each column once and no
+//! other (so `t,q1..q6` alone is a trajectory without rates, and a log
+//! `t,q1..q6,tau1..tau6` carries measured torques); every row holds as many finite numbers as the
 //! header has columns (spaces and tabs around a field and at the end of a
 //! line are allowed, no other whitespace or control character), each within
 //! the bounds of [`crate::math::consts`] (|θ| ≤ 1e4 rad, |θ̇| ≤ 1e6 rad/s,
@@ -87,34 +89,14 @@ fn trim(field: &str) -> &str {
 /// the 1-based line number.
 pub fn parse_csv(text: &str) -> Result<Trajectory> {
     let full = header();
-    let names: Vec<&str> = full.split(',').collect();
     let mut lines = content_lines(text);
     let Some((_, head)) = lines.next() else {
-        return Err(Error::parse(
-            1,
-            format!("empty file: expected the header `{full}` (or its first 7, 13 or 19 columns)"),
-        ));
+        return Err(Error::parse(1, format!("empty file: expected a header such as `{full}`")));
     };
     check_chars(head).map_err(|r| Error::parse(1, r))?;
     let cols: Vec<&str> = head.split(',').map(trim).collect();
-    for (c, (got, want)) in cols.iter().zip(&names).enumerate() {
-        if got != want {
-            return Err(Error::parse(
-                1,
-                format!("column {} is `{got}`, expected `{want}` (the header is `{full}`)", c + 1),
-            ));
-        }
-    }
+    let place = column_places(&cols).map_err(|r| Error::parse(1, r))?;
     let width = cols.len();
-    if ![7, 13, 19, 25, 37].contains(&width) {
-        return Err(Error::parse(
-            1,
-            format!(
-                "the header has {width} columns; expected 7 (t, q), 13 (+ qd), 19 (+ qdd), 25 (+ tau) or 37 \
-                 (+ tau_motor, speed_motor): `{full}`"
-            ),
-        ));
-    }
 
     let mut traj = Trajectory::default();
     let mut lines_of_rows = Vec::new();
@@ -131,16 +113,17 @@ pub fn parse_csv(text: &str) -> Result<Trajectory> {
                 fields.len()
             )));
         }
-        let mut row = [0.0; 37];
-        for (c, f) in fields.iter().enumerate() {
-            row[c] = finite(f, || format!("column {} ({})", c + 1, names[c])).map_err(err)?;
+        // The row in lift.csv's order: t, then the six values of each block.
+        let mut row = [0.0; 1 + 6 * COLUMNS.len()];
+        for (c, (f, &at)) in fields.iter().zip(&place).enumerate() {
+            row[at] = finite(f, || format!("column {} ({})", c + 1, cols[c])).map_err(err)?;
         }
         let block = |b: usize| Vector6::from_column_slice(&row[1 + 6 * b..7 + 6 * b]);
         traj.t.push(row[0]);
         traj.q.push(block(0));
         let blocks = [&mut traj.qd, &mut traj.qdd, &mut traj.tau, &mut traj.tau_motor, &mut traj.speed_motor];
         for (b, v) in blocks.into_iter().enumerate() {
-            if width >= 13 + 6 * b {
+            if place.contains(&(7 + 6 * b)) {
                 v.push(block(b + 1));
             }
         }
@@ -177,6 +160,42 @@ pub fn parse_csv(text: &str) -> Result<Trajectory> {
         }
     }
     Ok(traj)
+}
+
+/// Where each header column's values go in lift.csv's order (`t` at 0, `<block>i` at
+/// 1 + 6·block + i − 1), or why the header is refused: an unknown or repeated name, a
+/// block with some of its six columns only, no `t` or no `q1..q6`.
+fn column_places(cols: &[&str]) -> std::result::Result<Vec<usize>, String> {
+    let full = header();
+    let names: Vec<&str> = full.split(',').collect();
+    let mut place = Vec::with_capacity(cols.len());
+    for (c, name) in cols.iter().enumerate() {
+        let Some(at) = names.iter().position(|n| n == name) else {
+            return Err(format!(
+                "column {} is `{name}`, not a column m16ib knows (t, and q, qd, qdd, tau, tau_motor or \
+                 speed_motor with 1…6: `{full}`)",
+                c + 1
+            ));
+        };
+        if let Some(first) = place.iter().position(|&p| p == at) {
+            return Err(format!("column {} `{name}` repeats column {}", c + 1, first + 1));
+        }
+        place.push(at);
+    }
+    if !place.contains(&0) {
+        return Err(format!("no column `t` (the sample times, s): the header is `{}`", cols.join(",")));
+    }
+    for (b, block) in COLUMNS.iter().enumerate() {
+        let present: Vec<usize> = (1..=6).filter(|i| place.contains(&(6 * b + i))).collect();
+        if (b == 0 || !present.is_empty()) && present.len() < 6 {
+            let missing = (1..=6).find(|i| !present.contains(i)).unwrap_or(1);
+            return Err(format!(
+                "no column `{block}{missing}`: {} needs all six of {block}1…{block}6",
+                if b == 0 { "a trajectory" } else { "a header with any of them" }
+            ));
+        }
+    }
+    Ok(place)
 }
 
 /// Reads the CSV file at `path` (at most 1 GiB) with [`parse_csv`].

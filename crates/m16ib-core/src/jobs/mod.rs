@@ -1,8 +1,9 @@
 //! What a user asks for, end to end: the limits and their verdict, the summary,
 //! the report's lift, the dynamics of any trajectory, the fastest motion, the
-//! simulation of a plan, the envelope over a grid and the payload identified from a log.
+//! simulation of a plan, the envelope over a grid the excitation motion for identification and the payload identified from a log.
 
 pub mod dynamics;
+pub mod excite;
 pub mod identify;
 pub mod lift;
 pub mod limits;
