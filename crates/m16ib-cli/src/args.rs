@@ -42,6 +42,9 @@ pub enum Command {
     /// The lift's envelope: `lift` at every point of a payload × height × time grid (on every
     /// core), one row per point in DIR/sweep.csv, and heat maps of feasibility and peak torque.
     Sweep(crate::commands::sweep::SweepArgs),
+    /// The motion to run on the robot for payload identification: a Fourier series per joint,
+    /// starting and ending at rest, within the limits, of least regressor condition number.
+    Excite(crate::commands::excite::ExciteArgs),
     /// The payload the arm carried along a log of joint angles and measured torques (least
     /// squares with error bars): DIR/STEM.payload.json.
     Identify(crate::commands::identify::IdentifyArgs),

@@ -2,6 +2,7 @@
 
 pub mod clean;
 pub mod dynamics;
+pub mod excite;
 pub mod identify;
 pub mod ik;
 pub mod lift;

@@ -133,7 +133,14 @@ fn malformed_trajectory_files_are_refused_with_file_and_line_and_no_output() {
     refused("text", "i.trj", &format!("4 0.04\n{}one 2 3 4 5 6 7\n", rows(3)), &[], 1, "field 1 `one` is not a number");
     refused("dt-zero", "j.trj", &format!("4 0\n{}", rows(4)), &[], 1, &(at("j.trj", 1) + "dT = 0 s must be > 0"));
     refused("dt-neg", "k.trj", &format!("4 -0.04\n{}", rows(4)), &[], 1, "must be > 0");
-    refused("csv-header", "l.csv", "t,q1,q2\n0,1,2\n", &[], 1, &(at("l.csv", 1) + "the header has 3 columns"));
+    refused(
+        "csv-header",
+        "l.csv",
+        "t,q1,q2\n0,1,2\n",
+        &[],
+        1,
+        &(at("l.csv", 1) + "no column `q3`: a trajectory needs all six of q1…q6"),
+    );
     refused(
         "csv-grid",
         "m.csv",

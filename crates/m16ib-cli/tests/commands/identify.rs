@@ -108,3 +108,94 @@ fn logs_that_cannot_identify_a_payload_are_refused_and_nothing_is_written() {
     assert_eq!(o.status.code(), Some(1));
     assert!(!out.exists(), "a refused log wrote {}", out.display());
 }
+
+/// The whole procedure on the command line: `excite` writes the motion with the torques of a
+/// known payload, `identify` gives the payload back from them, also from a log holding only
+/// t, q and tau in another order (the rates then derived from the angles, with a warning).
+#[test]
+fn excite_then_identify_gives_the_payload_back() {
+    let dir = scratch!("excite_identify");
+    let plan = dir.join("plan");
+    let o = m16ib(&[
+        "excite",
+        "--mass",
+        "7",
+        "--payload-com",
+        "0.05,-0.02,0.12",
+        "--payload-inertia",
+        "0.08,0.06,0.05,0.01,-0.005,0.004",
+        "--no-plots",
+        "--no-mcap",
+        "--out",
+        s(&plan),
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("condition number of the payload regressor") && stdout.contains("random"), "{stdout}");
+    let f = json(&plan.join("excite.fourier.json"));
+    assert_eq!((f["format"].as_str(), f["joints"].to_string().as_str()), (Some("m16ib-excitation"), "[4,5,6]"));
+    assert!(f["condition_number"].as_f64().unwrap() < f["random_condition_numbers"][0].as_f64().unwrap());
+    for name in ["excite.csv", "excite.trj", "excite.summary.json"] {
+        assert!(plan.join(name).is_file(), "{name}");
+    }
+    let out = dir.join("out");
+    let o = m16ib(&["identify", "--log", s(&plan.join("excite.csv")), "--out", s(&out)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j = json(&out.join("excite.payload.json"));
+    assert!((j["mass_kg"].as_f64().unwrap() - 7.0).abs() < 1e-6, "{}", j["mass_kg"]);
+    // identify and excite report the same condition number of the same samples.
+    let (ci, ce) = (j["condition_number"].as_f64().unwrap(), f["condition_number"].as_f64().unwrap());
+    assert!((ci / ce - 1.0).abs() < 1e-9, "{ci} vs {ce}");
+
+    // t, tau and q only, the columns in another order: the rates come from the angles.
+    let text = std::fs::read_to_string(plan.join("excite.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let keep: Vec<usize> = (19..25).chain([0]).chain(1..7).collect();
+    let mut log = keep.iter().map(|&c| head[c]).collect::<Vec<_>>().join(",") + "\n";
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        log += &(keep.iter().map(|&c| f[c]).collect::<Vec<_>>().join(",") + "\n");
+    }
+    let bare = dir.join("tau_t_q.csv");
+    std::fs::write(&bare, log).unwrap();
+    let o = m16ib(&["identify", "--log", s(&bare), "--out", s(&out)]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("derived from the logged angles (central differences)"), "{err}");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("central rates"));
+    let j = json(&out.join("tau_t_q.payload.json"));
+    assert!((j["mass_kg"].as_f64().unwrap() - 7.0).abs() < 0.01 * 7.0, "{}", j["mass_kg"]);
+    // --rates file on such a log names what is missing.
+    let o = m16ib(&["identify", "--log", s(&bare), "--rates", "file", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no qd and qdd"), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn bad_excitation_arguments_are_refused_by_name_and_nothing_is_written() {
+    let dir = scratch!("excite_refused");
+    let out = dir.join("out");
+    for (args, name) in [
+        (&["--harmonics", "1"][..], "harmonics"),
+        (&["--harmonics", "x"][..], "--harmonics"),
+        (&["--period", "nan"][..], "--period"),
+        (&["--period", "-3"][..], "period"),
+        (&["--joints", "0-7"][..], "--joints"),
+        (&["--joints", "6-4"][..], "--joints"),
+        (&["--joints", ""][..], "--joints"),
+        (&["--q0", "0,0,0,0,200,0"][..], "q0"),
+        (&["--q0", "0,0,0"][..], "--q0"),
+        (&["--dt", "0"][..], "dt"),
+        (&["--dt", "5"][..], "dt"),
+        (&["--seed", "-1"][..], "--seed"),
+    ] {
+        let mut argv = vec!["excite", "--no-plots", "--out", s(&out)];
+        argv.extend_from_slice(args);
+        let o = m16ib(&argv);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(name), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}

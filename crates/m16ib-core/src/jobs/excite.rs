@@ -378,3 +378,40 @@ pub fn excite(robot: &Robot, spec: &ExciteSpec, limits: &Limits) -> Result<Excit
         spec.q0 + b.iter().enumerate().fold(Vector6::zeros(), |acc, (l, bl)| acc + bl / (fine.omega * (l + 1) as f64));
     Ok(Excitation { traj, a, b, offset, condition_number, random_condition_numbers, binding, evaluations })
 }
+
+/// `excite.fourier.json`: the series (so that a controller program can regenerate it), its
+/// condition number and the random coefficients'.
+pub fn to_json_string(e: &Excitation, spec: &ExciteSpec) -> Result<String> {
+    let per_joint =
+        |v: &[Vector6<f64>]| -> Vec<Vec<f64>> { (0..6).map(|i| v.iter().map(|x| x[i]).collect()).collect() };
+    let doc = serde_json::json!({
+        "format": "m16ib-excitation",
+        "version": 1,
+        "series": "q_i(t) = offset_i + sum_l a_il/(w l) sin(w l t) - b_il/(w l) cos(w l t), w = 2 pi / period_s",
+        "period_s": spec.period,
+        "harmonics": spec.harmonics,
+        "joints": (0..6).filter(|&i| spec.joints[i]).map(|i| i + 1).collect::<Vec<_>>(),
+        "q0_rad": spec.q0.as_slice(),
+        "offset_rad": e.offset.as_slice(),
+        "a_rad_s": per_joint(&e.a),
+        "b_rad_s": per_joint(&e.b),
+        "seed": spec.seed,
+        "condition_number": e.condition_number,
+        "random_condition_numbers": e.random_condition_numbers,
+        "random_condition_number_median": e.random_median(),
+        "binding": { "joint": e.binding.0 + 1, "quantity": e.binding.1.name() },
+        "margin": MARGIN,
+        "evaluations": e.evaluations,
+    });
+    if !e.condition_number.is_finite() {
+        return Err(Error::invalid(
+            "excitation",
+            "the optimised motion",
+            "does not identify the payload (singular regressor)",
+        ));
+    }
+    let mut text = serde_json::to_string_pretty(&doc)
+        .map_err(|err| Error::invalid("excitation", "JSON", format!("could not be encoded: {err}")))?;
+    text.push('\n');
+    Ok(text)
+}
