@@ -172,3 +172,24 @@ fn torques_of_the_wrong_sign_give_a_result_reported_as_no_real_body() {
     assert!(!e.physical && e.violations.iter().any(|v| v.starts_with("m > 0")), "{:?}", e.violations);
     assert!((e.mass + 7.0).abs() < 1e-6, "{}", e.mass);
 }
+
+/// The payload file `identify` writes reads back as the estimate's payload, bit for bit.
+#[test]
+fn the_payload_file_reads_back_as_the_estimate() {
+    let bare = Robot::m16ib(0.0);
+    let loaded = bare.with_payload(truth());
+    let [q, qd, qdd] = excitation(&bare, 301, WRIST);
+    let tau: Vec<_> = (0..q.len()).map(|k| rnea(&loaded, &q[k], &qd[k], &qdd[k])).collect();
+    let e = identify_payload(&bare, &q, &qd, &qdd, &tau, &IdentifySpec::default()).unwrap();
+    let text = m16ib_core::jobs::identify::to_json_string(&e, &bare).unwrap();
+    let p = m16ib_core::io::payload_file::parse_payload_file(&text).unwrap();
+    assert_eq!((p.mass, p.com, p.inertia), (e.mass, e.com, e.inertia));
+    // A point mass identified: its inertia's rounding (±1e-16) is not a violation.
+    let point = bare.with_payload(Payload::point(2.0).unwrap());
+    let tau: Vec<_> = (0..q.len()).map(|k| rnea(&point, &q[k], &qd[k], &qdd[k])).collect();
+    let e = identify_payload(&bare, &q, &qd, &qdd, &tau, &IdentifySpec::default()).unwrap();
+    assert!(e.physical, "{:?}", e.violations);
+    assert!(e.inertia.amax() < 1e-12, "{}", e.inertia);
+    let text = m16ib_core::jobs::identify::to_json_string(&e, &bare).unwrap();
+    assert!(m16ib_core::io::payload_file::parse_payload_file(&text).is_ok());
+}

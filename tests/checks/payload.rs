@@ -93,12 +93,12 @@ fn physical_bodies_pass_the_inertia_checks() {
 
 #[test]
 fn non_physical_inertias_are_named_with_the_inequality_and_the_numbers() {
-    // Ixx + Iyy < Izz by 0.2 kg·m²: far beyond the tolerance 1e-6·tr I.
+    // Ixx + Iyy < Izz by 0.2 kg·m²: far beyond the tolerance 1e-6·tr I + 1e-12 m²·m (m = 1 kg).
     let v = physical_violations("link 'link_2'", &body([0.1, 0.2, 0.5]));
     assert_eq!(v.len(), 1);
     let text = v[0].to_string();
     assert!(text.starts_with("link 'link_2': inertia violates I_xx + I_yy ≥ I_zz: "), "{text}");
-    assert!(text.contains("0.1 + 0.2 = 0.3 < 0.5 kg·m² (tolerance 0.0000008)"), "{text}");
+    assert!(text.contains("0.1 + 0.2 = 0.3 < 0.5 kg·m² (tolerance 0.000000800001)"), "{text}");
     // Another permutation.
     assert_eq!(rules(&body([0.7, 0.2, 0.3])), ["I_yy + I_zz ≥ I_xx"]);
     // Just outside the tolerance (1e-6 · tr I = 1.3e-6) fails, just inside passes.

@@ -72,8 +72,8 @@ pub struct ChainArgs {
     pub tip_link: Option<String>,
 }
 
-/// The arm ([`ChainArgs`]) and its payload (`--mass`, `--payload-com`, `--payload-inertia`),
-/// shared by `lift`, `dynamics`, `simulate` and `retime`.
+/// The arm ([`ChainArgs`]) and its payload (`--mass`, `--payload-com`, `--payload-inertia`, or
+/// `--payload FILE`), shared by `lift`, `dynamics`, `simulate`, `retime` and `excite`.
 #[derive(Debug, Args)]
 pub struct RobotArgs {
     #[command(flatten)]
@@ -91,6 +91,10 @@ pub struct RobotArgs {
     /// [default: 0, a point mass].
     #[arg(long, value_name = "IXX,IYY,IZZ[,IXY,IXZ,IYZ]", value_parser = inertia6, allow_hyphen_values = true)]
     pub payload_inertia: Option<[f64; 6]>,
+    /// The payload of a payload file instead of --mass, --payload-com and --payload-inertia:
+    /// `identify`'s STEM.payload.json as it is (its mass_kg, com_m and inertia_kgm2).
+    #[arg(long = "payload", value_name = "FILE.json", conflicts_with_all = ["mass", "payload_com", "payload_inertia"])]
+    pub payload_file: Option<PathBuf>,
 }
 
 /// `--no-mcap`, `--no-plots` and the live view, shared by `lift`, `dynamics`, `simulate` and `retime`.

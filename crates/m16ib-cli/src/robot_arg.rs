@@ -1,20 +1,25 @@
 //! The robot a command works on: a built-in preset (the default, or
 //! `--robot NAME`), a DH robot file (`--robot FILE.json`) or a URDF file
 //! given with `--robot FILE`, carrying the
-//! `--mass` payload (at `--payload-com`, with `--payload-inertia`) at its flange.
+//! `--mass` payload (at `--payload-com`, with `--payload-inertia`), or that of
+//! `--payload FILE`, at its flange.
 
 use crate::args::RobotArgs;
 
 use std::path::Path;
 
+use m16ib_core::io::payload_file::read_payload_file;
 use m16ib_core::io::robot_file::read_robot_file;
 use m16ib_core::model::presets::{self, Preset};
 use m16ib_core::{Error, Payload, Result, Robot};
 use nalgebra::{Matrix3, Vector3};
 
-/// The payload of `--mass`, `--payload-com` and `--payload-inertia` (F_7; a
-/// point mass at O_7 without the last two).
+/// The payload of `--payload FILE`, or of `--mass`, `--payload-com` and `--payload-inertia`
+/// (F_7; a point mass at O_7 without the last two).
 pub fn payload(args: &RobotArgs) -> Result<Payload> {
+    if let Some(path) = &args.payload_file {
+        return read_payload_file(path);
+    }
     let com = Vector3::from(args.payload_com.unwrap_or([0.0; 3]));
     let [ixx, iyy, izz, ixy, ixz, iyz] = args.payload_inertia.unwrap_or([0.0; 6]);
     let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);

@@ -78,6 +78,7 @@
 //! |  | [`trj`](io::trj) | the report's `.trj` file: writer and strict reader |
 //! |  | [`csv`](io::csv) | the CSV of a trajectory: writer and strict reader |
 //! |  | [`drives_file`](io::drives_file) | the drives file (`--drives`) |
+//! |  | [`payload_file`](io::payload_file) | the payload file (`--payload`): `identify`'s estimate as a payload |
 //! |  | [`robot_file`](io::robot_file) | the robot file (`--robot FILE.json`): an arm by its DH table |
 //! |  | [`urdf`](io::urdf) | a robot from a URDF (any 6-joint serial arm) |
 //! |  | [`urdf_export`](io::urdf_export) | the URDF of a robot |

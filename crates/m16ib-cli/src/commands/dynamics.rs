@@ -40,6 +40,7 @@ pub struct DynamicsArgs {
 pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let (robot, preset) = load_robot(&a.robot, a.limits.strict)?;
+    let payload_kg = crate::robot_arg::payload(&a.robot)?.mass;
     let limits = verdict::load(&a.limits, &robot)?;
     let drives = verdict::load_drives(&a.drives)?;
     let stem = outputs::stem_of(&a.trj, "trj")?;
@@ -60,7 +61,7 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     say!(
         "m16ib dynamics: {}, {} kg, dt {} s, {} rates{}",
         a.trj.display(),
-        a.robot.mass,
+        payload_kg,
         traj.dt,
         a.rates.name(),
         a.robot

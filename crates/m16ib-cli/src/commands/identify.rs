@@ -43,7 +43,8 @@ pub struct IdentifyArgs {
 
 pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
     let started = Instant::now();
-    let robot_args = RobotArgs { chain: a.chain.clone(), mass: 0.0, payload_com: None, payload_inertia: None };
+    let robot_args =
+        RobotArgs { chain: a.chain.clone(), mass: 0.0, payload_com: None, payload_inertia: None, payload_file: None };
     let (robot, _) = load_robot(&robot_args, false)?;
     let stem = outputs::stem_of(&a.log, "log")?;
     let log = read_trajectory(&a.log)?;
@@ -122,8 +123,9 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
         e.residual_rms.iter().map(|r| format!("{r:.4}")).collect::<Vec<_>>().join(" ")
     );
     if e.physical {
+        say!("a physical body: use it with --payload {}", a.out.join(format!("{stem}.payload.json")).display());
         say!(
-            "a physical body: use it as --mass {} --payload-com {},{},{} --payload-inertia {},{},{},{},{},{}",
+            "  (or as --mass {} --payload-com {},{},{} --payload-inertia {},{},{},{},{},{})",
             e.mass,
             e.com.x,
             e.com.y,

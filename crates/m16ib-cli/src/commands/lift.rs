@@ -91,6 +91,7 @@ pub const DEFAULT_TIME: f64 = 10.0;
 pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let (robot, preset) = load_robot(&a.robot, a.limits.strict)?;
+    let payload_kg = crate::robot_arg::payload(&a.robot)?.mass;
     let limits = verdict::load(&a.limits, &robot)?;
     let drives = verdict::load_drives(&a.drives)?;
     // The task's defaults come from the robot's preset; a URDF robot gets the default preset's
@@ -169,7 +170,7 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     let d = spec.path.direction;
     say!(
         "m16ib lift: {} kg, {} m along ({:.3}, {:.3}, {:.3}) from ({}, {}, {}) m in {} s, dt {} s, {} rates",
-        a.robot.mass,
+        payload_kg,
         a.height,
         d.x,
         d.y,
@@ -188,8 +189,8 @@ pub fn run(a: &LiftArgs) -> Result<ExitCode> {
     }
     say_raw!("{summary}");
     let code = verdict::report(&a.limits, &limits, &summary);
-    if let Some(p) = preset.filter(|p| a.robot.mass > p.rated_payload_kg) {
-        say!("warning: {} kg is above the {}'s rated payload of {} kg", a.robot.mass, p.title, p.rated_payload_kg);
+    if let Some(p) = preset.filter(|p| payload_kg > p.rated_payload_kg) {
+        say!("warning: {} kg is above the {}'s rated payload of {} kg", payload_kg, p.title, p.rated_payload_kg);
     }
     say!("IK: at most {} iterations per point", summary.ik_iterations.unwrap_or(0));
     outputs::say_written(written, &a.visuals, started, computed, "computing")?;

@@ -45,6 +45,7 @@ pub struct RetimeArgs {
 pub fn run(a: &RetimeArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let (robot, _) = load_robot(&a.robot, a.limits.strict)?;
+    let payload_kg = crate::robot_arg::payload(&a.robot)?.mass;
     let limits = verdict::load(&a.limits, &robot)?;
     let drives = verdict::load_drives(&a.drives)?;
     let stem = format!("{}.retimed", outputs::stem_of(&a.trj, "trj")?);
@@ -71,7 +72,7 @@ pub fn run(a: &RetimeArgs) -> Result<ExitCode> {
     say!(
         "m16ib retime: {}, {} kg: the fastest motion along its path takes {duration:.6} s (the input: {} s)",
         a.trj.display(),
-        a.robot.mass,
+        payload_kg,
         input.t.last().copied().unwrap_or(0.0) - input.t.first().copied().unwrap_or(0.0)
     );
     say!(

@@ -50,6 +50,7 @@ pub struct SimulateArgs {
 pub fn run(a: &SimulateArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let (robot, _) = load_robot(&a.robot, false)?;
+    let payload_kg = crate::robot_arg::payload(&a.robot)?.mass;
     let stem = format!("{}.sim", outputs::stem_of(&a.csv, "csv")?);
     let plan = read_csv(&a.csv)?;
     // With drives: the rotors' inertia joins the arm's, their torque the plan's feed-forward.
@@ -79,7 +80,7 @@ pub fn run(a: &SimulateArgs) -> Result<ExitCode> {
     say!(
         "m16ib simulate: {}, {} kg, {} samples at dt {} s, RK4 with {} steps per sample ({} s), {}",
         a.csv.display(),
-        a.robot.mass,
+        payload_kg,
         sim.traj.len(),
         plan.dt,
         a.substeps,

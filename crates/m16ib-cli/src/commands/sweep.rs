@@ -115,6 +115,7 @@ pub fn run(a: &SweepArgs) -> Result<ExitCode> {
         mass: m,
         payload_com: a.payload_com,
         payload_inertia: a.payload_inertia,
+        payload_file: None,
     };
     let first = mass.0.first().copied().ok_or_else(|| Error::invalid("mass", &a.mass, "needs at least one value"))?;
     let (robot, preset) = load_robot(&args(first), false)?;

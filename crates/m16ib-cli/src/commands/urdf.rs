@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use m16ib_core::io::output::write_atomic;
+use m16ib_core::io::payload_file::read_payload_file;
 use m16ib_core::io::urdf_export::to_urdf_string;
 use m16ib_core::{Error, Payload, Result};
 
@@ -22,18 +23,26 @@ pub struct UrdfArgs {
     /// Payload mass (kg), a point mass rigidly attached at tool0 (the report's F_7).
     #[arg(long, value_name = "KG", default_value_t = 0.0, value_parser = finite_f64, allow_hyphen_values = true)]
     pub mass: f64,
+    /// The payload of a payload file (`identify`'s STEM.payload.json: mass, centre of mass and
+    /// inertia) instead of --mass, rigidly attached at tool0.
+    #[arg(long = "payload", value_name = "FILE.json", conflicts_with = "mass")]
+    pub payload_file: Option<PathBuf>,
     /// Output file (written atomically); standard output when absent.
     #[arg(short = 'o', long = "output", value_name = "FILE")]
     pub output: Option<PathBuf>,
 }
 
 pub fn run(a: &UrdfArgs) -> Result<ExitCode> {
-    let (robot, _) = robot_from(a.robot.as_deref(), None, None, Payload::point(a.mass)?)?;
+    let payload = match &a.payload_file {
+        Some(path) => read_payload_file(path)?,
+        None => Payload::point(a.mass)?,
+    };
+    let (robot, _) = robot_from(a.robot.as_deref(), None, None, payload)?;
     let xml = to_urdf_string(&robot);
     match &a.output {
         Some(path) => {
             write_atomic(path, xml.as_bytes())?;
-            eprintln!("wrote {} ({} kg payload at {})", path.display(), a.mass, robot.names().tip);
+            eprintln!("wrote {} ({} kg payload at {})", path.display(), payload.mass, robot.names().tip);
         }
         None => std::io::stdout().lock().write_all(xml.as_bytes()).map_err(|source| Error::Io {
             action: "write",

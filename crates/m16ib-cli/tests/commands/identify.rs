@@ -54,7 +54,10 @@ fn identify_writes_the_payload_with_its_error_bars() {
         let o = m16ib(&["identify", "--log", s(&path), "--out", s(&out)]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let stdout = String::from_utf8_lossy(&o.stdout);
-        assert!(stdout.contains("a physical body: use it as --mass"), "{stdout}");
+        assert!(
+            stdout.contains("a physical body: use it with --payload") && stdout.contains("(or as --mass"),
+            "{stdout}"
+        );
         let stem = path.file_stem().unwrap().to_str().unwrap();
         let j = json(&out.join(format!("{stem}.payload.json")));
         assert_eq!((j["format"].as_str(), j["samples"].as_u64()), (Some("m16ib-payload"), Some(4001)));
@@ -197,5 +200,62 @@ fn bad_excitation_arguments_are_refused_by_name_and_nothing_is_written() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(name), "{args:?}: {err}");
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}
+
+/// `--payload FILE` is the identified payload as it is: the same torques as the same numbers
+/// given by --mass, --payload-com and --payload-inertia; bad payload files are refused by
+/// file and line, nothing written.
+#[test]
+fn an_identified_payload_is_used_as_it_is() {
+    let dir = scratch!("payload_file");
+    let log_path = dir.join("exact.csv");
+    std::fs::write(&log_path, log(false)).unwrap();
+    let id = dir.join("id");
+    assert!(m16ib(&["identify", "--log", s(&log_path), "--out", s(&id)]).status.success());
+    let file = id.join("exact.payload.json");
+    let j = json(&file);
+    let list =
+        |v: &serde_json::Value| v.as_array().unwrap().iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    let (mass, com, inertia) = (j["mass_kg"].to_string(), list(&j["com_m"]), list(&j["inertia_kgm2"]));
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    let base = ["lift", "--no-plots", "--no-mcap"];
+    let o = m16ib(&[&base[..], &["--payload", s(&file), "--out", s(&a)]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let args = ["--mass", &mass, "--payload-com", &com, "--payload-inertia", &inertia, "--out", s(&b)];
+    let o = m16ib(&[&base[..], &args[..]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(a.join("lift.csv")).unwrap(), std::fs::read(b.join("lift.csv")).unwrap());
+    let c = dir.join("c");
+    let o = m16ib(&["lift", "--payload", s(&file), "--mass", "3", "--out", s(&c)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cannot be used with"));
+
+    let good = std::fs::read_to_string(&file).unwrap();
+    let line_of = |key: &str| good.lines().position(|l| l.contains(&format!("\"{key}\":"))).unwrap() + 1;
+    let (mass_line, format_line) = (line_of("mass_kg"), line_of("format"));
+    for (name, text, line, mention) in [
+        ("not_json", "mass 7".to_string(), 1, "not a payload file"),
+        ("unknown", good.replacen("\"robot\"", "\"robott\"", 1), line_of("robot"), "unknown key `robott`"),
+        ("twice", good.replacen("\"samples\"", "\"mass_kg\"", 1), line_of("samples"), "given twice"),
+        ("negative", good.replacen(&format!("\"mass_kg\": {mass}"), "\"mass_kg\": -7", 1), mass_line, "mass_kg"),
+        ("nan", good.replacen(&format!("\"mass_kg\": {mass}"), "\"mass_kg\": NaN", 1), mass_line, "not a payload file"),
+        ("huge", good.replacen("\"com_m\": [", "\"com_m\": [1e400, ", 1), line_of("com_m"), "expected [x, y, z]"),
+        ("short", good.replacen("\"com_m\": [", "\"com_m\": [7, ", 1), line_of("com_m"), "expected [x, y, z]"),
+        ("unphysical", good.replacen("\"physical\": true", "\"physical\": false", 1), 0, "not a physical body"),
+        ("format", good.replacen("m16ib-payload", "m16ib-drives", 1), format_line, "`format`"),
+        ("missing", "{ \"mass_kg\": 7, \"com_m\": [0, 0, 0] }".to_string(), 1, "no key `inertia_kgm2`"),
+    ] {
+        let path = dir.join(format!("{name}.json"));
+        std::fs::write(&path, &text).unwrap();
+        let out = dir.join(format!("out_{name}"));
+        let o = m16ib(&["lift", "--payload", s(&path), "--out", s(&out)]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{name}: {err}");
+        assert!(err.contains(mention), "{name}: {err}");
+        if line > 0 {
+            assert!(err.contains(&format!("{name}.json:{line}:")), "{name}: {err}");
+        }
+        assert!(!out.exists(), "{name} wrote {}", out.display());
     }
 }

@@ -83,6 +83,14 @@ fn json_message(e: &serde_json::Error) -> String {
     }
 }
 
+/// The keys of the JSON object that is the whole of `text` (a `what` file), each with its
+/// raw value and the line the value starts on, in file order, repeated keys included.
+pub fn object_entries<'a>(text: &'a str, what: &str) -> Result<Vec<(String, &'a RawValue, usize)>> {
+    let entries: Entries = serde_json::from_str(text)
+        .map_err(|e| Error::parse(e.line().max(1), format!("not a {what} file: {}", json_message(&e))))?;
+    Ok(entries.0.into_iter().map(|(key, raw)| (key, raw, line_of(text, offset_in(text, raw.get())))).collect())
+}
+
 /// The rows of a `what` file (see the module doc) whose keys are `keys`, in file order.
 ///
 /// ```
@@ -112,12 +120,9 @@ pub fn parse_table_with_words(
     keys: &[&'static str],
     words: &[(&str, &[&str])],
 ) -> Result<Vec<Entry>> {
-    let entries: Entries = serde_json::from_str(text)
-        .map_err(|e| Error::parse(e.line().max(1), format!("not a {what} file: {}", json_message(&e))))?;
     let mut rows: Vec<Entry> = Vec::new();
     let mut comment_seen = false;
-    for (key, raw) in entries.0 {
-        let line = line_of(text, offset_in(text, raw.get()));
+    for (key, raw, line) in object_entries(text, what)? {
         if key == "comment" {
             if comment_seen {
                 return Err(Error::parse(line, "the key `comment` is given twice"));

@@ -28,6 +28,7 @@ use crate::dynamics::motor::sign;
 use crate::dynamics::regressor::{payload_of_parameters, NP};
 use crate::math::consts::{MAX_MASS, NJ};
 use crate::math::error::{Error, Result};
+use crate::model::inertia::{physical_violations, Inertial};
 use crate::model::robot::Robot;
 
 /// The payload parameters' names, in π's order.
@@ -274,7 +275,7 @@ pub fn identify_payload(
             [x[v], x[c], cov[(v, v)].max(0.0).sqrt(), cov[(c, c)].max(0.0).sqrt()]
         })
     });
-    let violations = violations(mass, &inertia);
+    let violations = violations(mass, &com, &inertia);
     Ok(PayloadEstimate {
         mass,
         com,
@@ -293,27 +294,15 @@ pub fn identify_payload(
     })
 }
 
-/// The inequalities of a real body that (m, I_c) break.
-fn violations(mass: f64, inertia: &Matrix3<f64>) -> Vec<String> {
+/// The inequalities of a real body that (m, I_c) break: m > 0, and the checks of
+/// [`physical_violations`] (positive semi-definite, the triangle inequalities), with their tolerance.
+fn violations(mass: f64, com: &Vector3<f64>, inertia: &Matrix3<f64>) -> Vec<String> {
     let mut v = Vec::new();
     if mass.is_nan() || mass <= 0.0 {
         v.push(format!("m > 0 (m = {mass:.6e} kg)"));
     }
-    let e = inertia.symmetric_eigenvalues();
-    let scale = e.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-300);
-    let tol = 1e-9 * scale;
-    if e.min() < -tol {
-        v.push(format!(
-            "the inertia about the centre of mass positive semi-definite (smallest principal moment {:.6e} kg·m²)",
-            e.min()
-        ));
-    }
-    for k in 0..3 {
-        let (a, b, c) = (e[k], e[(k + 1) % 3], e[(k + 2) % 3]);
-        if a + b < c - tol {
-            v.push(format!("the triangle inequality of the principal moments ({a:.6e} + {b:.6e} < {c:.6e} kg·m²)"));
-        }
-    }
+    let body = Inertial { mass, rho: *com, inertia: *inertia };
+    v.extend(physical_violations("payload", &body).iter().filter(|x| x.rule != "mass ≥ 0").map(ToString::to_string));
     v
 }
 

@@ -93,7 +93,7 @@ impl Payload {
             return Err(bad(format!("must be a symmetric matrix, entries within ±{} kg·m²", Number(MAX_INERTIA))));
         }
         let smallest = inertia.symmetric_eigenvalues().min();
-        if smallest < -1e-12 * inertia.amax() {
+        if smallest < -(1e-12 * inertia.amax() + INERTIA_FLOOR * mass_kg) {
             return Err(bad(format!(
                 "must be positive semi-definite (an inertia tensor): its smallest principal moment is {} kg·m²",
                 Number(smallest)
@@ -132,6 +132,13 @@ impl Payload {
 /// triangle inequality holds with equality.
 pub const PHYSICAL_TOLERANCE: f64 = 1e-6;
 
+/// The absolute part of the inertia checks' tolerance, per kilogram of the body (m²): an
+/// inertia within `INERTIA_FLOOR` · m kg·m² of a real one passes (for 1 kg, the inertia of
+/// a point 1 µm off its place). It covers the rounding of an inertia computed from other
+/// parameters, such as an identified point mass's (about 1e-16 kg·m² either side of zero),
+/// which a relative tolerance alone would refuse.
+pub const INERTIA_FLOOR: f64 = 1e-12;
+
 /// One way a body's mass properties cannot be those of a real body.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InertiaViolation {
@@ -156,7 +163,7 @@ impl std::fmt::Display for InertiaViolation {
 /// smallest eigenvalue ≥ −ε); the triangle inequalities I_xx + I_yy ≥ I_zz
 /// and permutations in the given axes, and the same for the principal
 /// moments (MuJoCo's compiler check), where I_a + I_b − I_c = 2∫c² dm ≥ 0.
-/// ε = [`PHYSICAL_TOLERANCE`] · tr(I). Empty for a valid body; a zero tensor
+/// ε = [`PHYSICAL_TOLERANCE`] · |tr(I)| + [`INERTIA_FLOOR`] · |m|. Empty for a valid body; a zero tensor
 /// (a point mass) is valid.
 ///
 /// ```
@@ -182,7 +189,7 @@ pub fn physical_violations(name: &str, body: &Inertial) -> Vec<InertiaViolation>
         fail("finite", format!("I = {:?} kg·m²", i.as_slice()));
         return out;
     }
-    let eps = PHYSICAL_TOLERANCE * i.trace().abs();
+    let eps = PHYSICAL_TOLERANCE * i.trace().abs() + INERTIA_FLOOR * body.mass.abs();
     let asym = (i - i.transpose()).amax();
     if asym > eps {
         fail("symmetric", format!("|I − Iᵀ| = {} kg·m² > tolerance {}", g(asym), g(eps)));
