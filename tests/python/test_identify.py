@@ -2,6 +2,8 @@
 (π from the payload by the parallel-axis theorem, in numpy) and, when installed, against
 Pinocchio's joint torque regressor; identify_payload on torques of the loaded arm."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -141,3 +143,110 @@ def test_the_joint_torque_regressor_is_pinocchio_s(rng, tmp_path):
         ref = pin.computeJointTorqueRegressor(model, data, q, qd, qdd)
         for i in range(6):
             np.testing.assert_allclose(ours[:, 10 * i : 10 * i + 10], ref[:, 10 * i : 10 * i + 10] @ maps[i], rtol=1e-9, atol=1e-9)
+
+
+def stacked_condition(robot, traj):
+    """σ_max/σ_min of the (6N, 10) stacked payload regressor, by numpy's SVD."""
+    y = robot.payload_regressor(traj.q, traj.qd, traj.qdd).reshape(-1, 10)
+    return np.linalg.cond(y)
+
+
+def test_excite_gives_a_rest_to_rest_motion_of_least_condition_number():
+    bare = m16ib.Robot.m16ib(payload=0.0)
+    q0 = np.array([0.2, -0.1, 0.3, 0.0, 0.4, 0.0])
+    limits = {"acceleration_deg_s2": [200, 200, 250, 450, 450, 600]}
+    e = m16ib.excite(bare, q0=q0, limits=limits, seed=3)
+    traj = e.trajectory
+    assert traj.q.shape == (1001, 6) and traj.t[-1] == pytest.approx(10.0)
+    for k in (0, -1):
+        np.testing.assert_allclose(traj.q[k], q0, atol=1e-12)
+        np.testing.assert_allclose(traj.qd[k], 0, atol=1e-12)
+        np.testing.assert_allclose(traj.qdd[k], 0, atol=1e-12)
+    np.testing.assert_array_equal(traj.q[:, :3], np.tile(q0[:3], (1001, 1)))
+    assert np.all(np.abs(np.degrees(traj.qdd)) <= np.array(limits["acceleration_deg_s2"]))
+    assert np.all(np.abs(traj.qd) <= np.asarray(bare.qd_max))
+    assert e.condition_number == pytest.approx(stacked_condition(bare, traj), rel=1e-6)
+    random = e.random_condition_numbers
+    assert len(random) == 31 and np.all(np.diff(random) >= 0)
+    assert e.condition_number < random[0]
+    # The torques are the robot's along the motion; the JSON is the CLI's file.
+    np.testing.assert_allclose(traj.tau, bare.rnea(traj.q, traj.qd, traj.qdd), rtol=1e-12, atol=1e-9)
+    doc = json.loads(e.to_json())
+    assert doc["format"] == "m16ib-excitation" and doc["joints"] == [4, 5, 6] and doc["seed"] == 3
+    assert doc["condition_number"] == e.condition_number
+    np.testing.assert_array_equal(np.array(doc["a_rad_s"]).T, e.a)
+    # The series written out reproduces the samples.
+    w = 2 * np.pi / 10.0
+    lw = w * np.arange(1, 6)
+    t = traj.t[:, None, None]
+    series = e.offset + np.sum(e.a / lw[:, None] * np.sin(lw[:, None] * t) - e.b / lw[:, None] * np.cos(lw[:, None] * t), axis=1)
+    np.testing.assert_allclose(series, traj.q, atol=1e-12)
+    joint, quantity = e.binding
+    assert joint in (4, 5, 6) and quantity in ("angle", "speed", "acceleration")
+
+
+def test_excite_refuses_bad_arguments_by_name():
+    for kwargs, name in [
+        ({"harmonics": 1}, "harmonics"),
+        ({"period": float("nan")}, "period"),
+        ({"joints": [7]}, "joints"),
+        ({"joints": []}, "joints"),
+        ({"q0": [0, 0, 0, 0, 3.0, 0]}, "q0"),
+        ({"q0": [0, 0, 0]}, "q0"),
+        ({"dt": 0.0}, "dt"),
+        ({"limits": {"speed": [1] * 6}}, "speed"),
+    ]:
+        with pytest.raises(ValueError, match=name):
+            m16ib.excite(**kwargs)
+
+
+def test_the_excitation_identifies_a_payload_from_pinocchio_s_torques(tmp_path):
+    pin = pytest.importorskip("pinocchio", reason="Pinocchio (pip install pin) is not installed")
+    payload = tmp_path / "truth.payload.json"
+    i = np.asarray(TRUE.inertia)
+    payload.write_text(json.dumps({"mass_kg": TRUE.mass, "com_m": list(TRUE.com),
+                                   "inertia_kgm2": [i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]}))
+    urdf = tmp_path / "loaded.urdf"
+    run_cli("urdf", "--payload", payload, "-o", urdf)
+    model = pin.buildModelFromUrdf(str(urdf))
+    data = model.createData()
+    bare = m16ib.Robot.m16ib(payload=0.0)
+    traj = m16ib.excite(bare, limits={"acceleration_deg_s2": [200, 200, 250, 450, 450, 600]}).trajectory
+    tau = np.array([pin.rnea(model, data, q, qd, qdd) for q, qd, qdd in zip(traj.q, traj.qd, traj.qdd, strict=True)])
+    e = m16ib.identify_payload(bare, traj.q, tau, qd=traj.qd, qdd=traj.qdd)
+    assert e.mass == pytest.approx(7.0, rel=1e-8)
+    np.testing.assert_allclose(e.com, TRUE.com, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(e.inertia, TRUE.inertia, rtol=0, atol=1e-9)
+
+
+def test_the_cli_and_python_identify_the_same_payload_and_read_its_file(tmp_path):
+    loaded, bare = m16ib.Robot.m16ib(payload=TRUE), m16ib.Robot.m16ib(payload=0.0)
+    traj = m16ib.excite(loaded).trajectory
+    log = tmp_path / "log.csv"
+    traj.write_csv(log)
+    run_cli("identify", "--log", log, "--out", tmp_path)
+    from_file = m16ib.read_payload(tmp_path / "log.payload.json")
+    e = m16ib.identify_payload(bare, traj.q, traj.tau, qd=traj.qd, qdd=traj.qdd)
+    assert (from_file.mass, list(from_file.com)) == (e.mass, list(e.com))
+    np.testing.assert_array_equal(from_file.inertia, e.inertia)
+    assert from_file.mass == pytest.approx(7.0, rel=1e-9)
+    # The rates from the sample times t, or from dt: the same estimate.
+    by_t = m16ib.identify_payload(bare, traj.q, traj.tau, t=traj.t)
+    by_dt = m16ib.identify_payload(bare, traj.q, traj.tau, dt=traj.dt)
+    assert by_t.mass == by_dt.mass and by_t.mass == pytest.approx(7.0, rel=1e-2)
+    uneven = traj.t.copy()
+    uneven[10] += 1e-3
+    with pytest.raises(ValueError, match="^t: .*off the uniform grid"):
+        m16ib.identify_payload(bare, traj.q, traj.tau, t=uneven)
+    with pytest.raises(ValueError, match="^dt: give t or dt"):
+        m16ib.identify_payload(bare, traj.q, traj.tau, t=traj.t, dt=traj.dt)
+    # Bad payload files: the line, and an estimate no real body has; a missing file.
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"mass_kg": 7,\n "com_m": [0, 0],\n "inertia_kgm2": [0, 0, 0, 0, 0, 0]}')
+    with pytest.raises(ValueError, match=r"bad\.json:2: `com_m`"):
+        m16ib.read_payload(bad)
+    bad.write_text('{"mass_kg": 7, "com_m": [0, 0, 0], "inertia_kgm2": [0, 0, 0, 0, 0, 0], "physical": false}')
+    with pytest.raises(ValueError, match="not a physical body"):
+        m16ib.read_payload(bad)
+    with pytest.raises(FileNotFoundError):
+        m16ib.read_payload(tmp_path / "missing.json")

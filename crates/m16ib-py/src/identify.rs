@@ -141,9 +141,10 @@ impl PyPayloadEstimate {
 ///     robot: the model without the payload (`Robot.m16ib(payload=0)`, or a URDF's).
 ///     q: (N, 6) joint angles (rad).
 ///     tau: (N, 6) measured joint torques (N·m, joint side, the recursion's sign).
-///     qd, qdd: (N, 6) rates and accelerations; else derived from q with `dt` by
-///         second-order central differences (noise in q is amplified).
-///     dt: the sample period (s) when qd and qdd are not given.
+///     t: (N,) the sample times (s), uniform; with `dt`, one of the two is enough.
+///     qd, qdd: (N, 6) rates and accelerations; else derived from q (sampled at `t` or
+///         every `dt`) by second-order central differences (noise in q is amplified).
+///     dt: the sample period (s) when qd and qdd are not given and t is not.
 ///     friction: also each joint's viscous and Coulomb friction.
 ///     known_mass: the mass (kg) when it is known; the rest is estimated.
 ///
@@ -154,13 +155,14 @@ impl PyPayloadEstimate {
 ///     ValueError: bad arrays, too few samples, or a motion that does not excite the
 ///         payload (the message names the parameters).
 #[pyfunction]
-#[pyo3(signature = (robot, q, tau, *, qd = None, qdd = None, dt = None, friction = false, known_mass = None))]
+#[pyo3(signature = (robot, q, tau, *, t = None, qd = None, qdd = None, dt = None, friction = false, known_mass = None))]
 #[allow(clippy::too_many_arguments, reason = "the Python keyword arguments of identify_payload")]
 pub fn identify_payload(
     py: Python<'_>,
     robot: PyRef<'_, PyRobot>,
     q: &Bound<'_, PyAny>,
     tau: &Bound<'_, PyAny>,
+    t: Option<&Bound<'_, PyAny>>,
     qd: Option<&Bound<'_, PyAny>>,
     qdd: Option<&Bound<'_, PyAny>>,
     dt: Option<f64>,
@@ -169,18 +171,46 @@ pub fn identify_payload(
 ) -> PyResult<PyPayloadEstimate> {
     let q = rows_n6(q, "q")?;
     let tau = rows_n6(tau, "tau")?;
+    let dt = match (t.map(|t| uniform_period(t, q.len())).transpose()?, dt) {
+        (Some(_), Some(_)) => return Err(value_error("dt", "give t or dt, not both")),
+        (from_t, dt) => from_t.or(dt),
+    };
     let (qd, qdd) = match (qd, qdd, dt) {
-        (Some(a), Some(b), None) => (rows_n6(a, "qd")?, rows_n6(b, "qdd")?),
+        (Some(a), Some(b), _) => (rows_n6(a, "qd")?, rows_n6(b, "qdd")?),
         (None, None, Some(dt)) => {
             if !(dt.is_finite() && dt > 0.0) {
                 return Err(value_error("dt", format!("must be a sample period > 0 (s), got {dt}")));
             }
             central_difference_rates(&q, dt).map_err(core_error)?
         }
-        _ => return Err(value_error("qd", "give qd and qdd together, or dt to derive them from q")),
+        _ => return Err(value_error("qd", "give qd and qdd together, or t or dt to derive them from q")),
     };
     let spec = IdentifySpec { friction, known_mass };
     let model = &robot.robot;
     let estimate = py.detach(|| identify(model, &q, &qd, &qdd, &tau, &spec)).map_err(core_error)?;
     Ok(PyPayloadEstimate { estimate })
+}
+
+/// The sample period of times `t` (N,): uniform within the CSV reader's tolerance, increasing.
+fn uniform_period(t: &Bound<'_, PyAny>, n: usize) -> PyResult<f64> {
+    let t = crate::arrays::fixed(t, "t", &[n])?;
+    if n < 2 {
+        return Err(value_error("t", "needs at least 2 samples"));
+    }
+    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(value_error("t", format!("must increase: t[0] = {}, t[-1] = {}", t[0], t[n - 1])));
+    }
+    for (k, tk) in t.iter().enumerate() {
+        let grid = t[0] + k as f64 * dt;
+        if (tk - grid).abs() > m16ib_core::io::csv::TIME_TOLERANCE * dt {
+            return Err(value_error(
+                "t",
+                format!(
+                    "t[{k}] = {tk} s is off the uniform grid t[0] + k·dt = {grid} s (dt = {dt} s); resample the log"
+                ),
+            ));
+        }
+    }
+    Ok(dt)
 }

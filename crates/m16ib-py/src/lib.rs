@@ -16,6 +16,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod batch;
 mod drives;
+mod excite;
 mod identify;
 mod ik_closed;
 mod options;
@@ -73,6 +74,9 @@ fn m16ib_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<drives::PyDrives>()?;
     m.add_class::<payload::PyPayload>()?;
     m.add_class::<identify::PyPayloadEstimate>()?;
+    m.add_class::<excite::PyExcitation>()?;
+    m.add_function(wrap_pyfunction!(excite::excite, m)?)?;
+    m.add_function(wrap_pyfunction!(payload::read_payload, m)?)?;
     m.add_function(wrap_pyfunction!(identify::identify_payload, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory::lift, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory::read_trj, m)?)?;

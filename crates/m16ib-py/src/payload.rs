@@ -67,3 +67,21 @@ impl PyPayload {
         format!("Payload(mass={:?}, com={:?}, inertia={:?})", p.mass, p.com.as_slice(), rows3(&p.inertia))
     }
 }
+
+/// The payload of a payload file: `m16ib identify`'s STEM.payload.json (or one with its keys
+/// mass_kg, com_m, inertia_kgm2), as the CLI's `--payload` reads it.
+///
+/// Args:
+///     path: the file (str or os.PathLike).
+///
+/// Returns:
+///     A `Payload`.
+///
+/// Raises:
+///     ValueError: a malformed file (FILE:LINE), or an estimate no real body has.
+///     OSError: the file cannot be read.
+#[pyfunction]
+pub fn read_payload(path: std::path::PathBuf) -> PyResult<PyPayload> {
+    let payload = m16ib_core::io::payload_file::read_payload_file(&path).map_err(core_error)?;
+    Ok(PyPayload { payload })
+}

@@ -30,7 +30,7 @@ const DEFAULT_MASS: f64 = 2.0;
 
 /// The robot `lift` plans with by default: the built-in M-16iB carrying a
 /// [`DEFAULT_MASS`] point mass at its flange (the CLI's default robot and `--mass 2`).
-fn default_robot() -> PyResult<Robot> {
+pub(crate) fn default_robot() -> PyResult<Robot> {
     Ok((m16ib_core::model::presets::default_preset().robot)(Payload::point(DEFAULT_MASS).map_err(core_error)?))
 }
 
@@ -86,7 +86,7 @@ pub struct PyTrajectory {
 }
 
 /// A read-only (N, 6) array of `rows`.
-fn frozen_rows<'py>(py: Python<'py>, rows: &[Vector6<f64>]) -> PyResult<Py<PyArray2<f64>>> {
+pub(crate) fn frozen_rows<'py>(py: Python<'py>, rows: &[Vector6<f64>]) -> PyResult<Py<PyArray2<f64>>> {
     let flat: Vec<f64> = rows.iter().flat_map(|r| r.iter().copied()).collect();
     let a = new_array(py, &[rows.len(), NJ], flat)?.cast_into::<PyArray2<f64>>()?;
     a.readwrite().make_nonwriteable();

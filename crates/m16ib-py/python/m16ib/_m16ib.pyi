@@ -27,11 +27,14 @@ __all__ = [
     "Drives",
     "Payload",
     "PayloadEstimate",
+    "Excitation",
     "lift",
     "read_trj",
     "simulate",
     "dynamics",
     "identify_payload",
+    "excite",
+    "read_payload",
     "retime",
     "sweep",
     "sweep_grid",
@@ -473,6 +476,7 @@ def identify_payload(
     q: _ArrayLike,
     tau: _ArrayLike,
     *,
+    t: _ArrayLike | None = None,
     qd: _ArrayLike | None = None,
     qdd: _ArrayLike | None = None,
     dt: float | None = None,
@@ -480,7 +484,51 @@ def identify_payload(
     known_mass: float | None = None,
 ) -> PayloadEstimate:
     """The payload from logged q (N, 6) and measured tau (N, 6), the robot modelled without it; qd and qdd
-    given, or derived from q with dt. ValueError names a motion that does not excite a parameter."""
+    given, or derived from q sampled at t (N,, uniform) or every dt. ValueError names a motion that does not
+    excite a parameter."""
+
+def read_payload(path: _PathLike) -> Payload:
+    """The payload of a payload file (m16ib identify's STEM.payload.json: mass_kg, com_m, inertia_kgm2), as the
+    CLI's --payload reads it. ValueError names the line; an estimate no real body has is refused."""
+
+@final
+class Excitation:
+    """The motion excite found for payload identification, its Fourier coefficients and condition numbers."""
+
+    @property
+    def trajectory(self) -> Trajectory:
+        """The motion over one period, with the robot's tau."""
+    @property
+    def condition_number(self) -> float: ...
+    @property
+    def random_condition_numbers(self) -> _F64Array:
+        """Those of random coefficients of the same basis and limits, ascending."""
+    @property
+    def a(self) -> _F64Array:
+        """(N, 6) a_il (rad/s), harmonic l in row l − 1."""
+    @property
+    def b(self) -> _F64Array: ...
+    @property
+    def offset(self) -> _F64Array: ...
+    @property
+    def binding(self) -> tuple[int, str]:
+        """(joint 1 … 6, 'angle' | 'speed' | 'acceleration'): the limit the motion's scale reached."""
+    def to_json(self) -> str:
+        """m16ib excite's excite.fourier.json."""
+
+def excite(
+    robot: Robot | None = None,
+    *,
+    period: float = 10.0,
+    harmonics: int = 5,
+    q0: _ArrayLike | None = None,
+    joints: Sequence[int] | None = None,
+    limits: dict | _PathLike | None = None,
+    seed: int = 1,
+    dt: float = 0.01,
+) -> Excitation:
+    """The motion for payload identification (m16ib excite): a Fourier series per joint (default the wrist,
+    joints 4-6) starting and ending at rest at q0, within the limits, of least payload-regressor condition number."""
 
 def dynamics(
     traj_or_path: Trajectory | _PathLike,
