@@ -36,6 +36,10 @@ pub struct IdentifyArgs {
     /// The payload's mass when it is known (kg): only its centre of mass and inertia are estimated.
     #[arg(long, value_name = "KG", value_parser = finite_f64, allow_hyphen_values = true)]
     pub known_mass: Option<f64>,
+    /// Also write an estimate that no real body has (STEM.payload.json with "physical": false,
+    /// which --payload refuses), for inspection; without it such an estimate is an error.
+    #[arg(long)]
+    pub keep_unphysical: bool,
     /// Output folder (created if needed); receives STEM.payload.json.
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub out: PathBuf,
@@ -72,8 +76,6 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
     let e = identify_payload(&robot, &rated.q, &rated.qd, &rated.qdd, &log.tau, &spec)?;
     let json = to_json_string(&e, &robot)?;
     let computed = started.elapsed();
-    let written = outputs::write_files(&a.out, &[(format!("{stem}.payload.json"), json.into_bytes())], &[])?;
-
     say!(
         "m16ib identify: {}, {} samples at dt {} s, {} rates, robot '{}' without payload",
         a.log.display(),
@@ -139,7 +141,17 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
         );
     } else {
         say!("no real body has these parameters: {}", e.violations.join("; "));
+        if !a.keep_unphysical {
+            return Err(Error::invalid(
+                "log",
+                a.log.display(),
+                "gives an estimate no real body has (above): torques of another sign convention (the motors' side, \
+                 or negated), a robot model that is not the arm's, or a motion that excites the payload too \
+                 little; nothing is written (--keep-unphysical writes it, with \"physical\": false)",
+            ));
+        }
     }
+    let written = outputs::write_files(&a.out, &[(format!("{stem}.payload.json"), json.into_bytes())], &[])?;
     outputs::say_paths(&written, started, computed, "identifying");
     Ok(ExitCode::SUCCESS)
 }

@@ -259,3 +259,36 @@ fn an_identified_payload_is_used_as_it_is() {
         assert!(!out.exists(), "{name} wrote {}", out.display());
     }
 }
+
+/// Torques of the opposite sign convention give a negative mass: the estimate is printed
+/// with what it breaks, the run fails (exit 2) and writes nothing, unless --keep-unphysical.
+#[test]
+fn torques_of_the_wrong_sign_are_refused_unless_kept() {
+    let dir = scratch!("identify_wrong_sign");
+    let text = log(false);
+    let mut lines = text.lines();
+    let head = lines.next().unwrap();
+    let mut flipped = format!("{head}\n");
+    for l in lines {
+        let f: Vec<String> = l
+            .split(',')
+            .enumerate()
+            .map(|(c, x)| if (19..25).contains(&c) { format!("{}", -x.parse::<f64>().unwrap()) } else { x.to_string() })
+            .collect();
+        flipped += &(f.join(",") + "\n");
+    }
+    let path = dir.join("flipped.csv");
+    std::fs::write(&path, flipped).unwrap();
+    let out = dir.join("out");
+    let o = m16ib(&["identify", "--log", s(&path), "--out", s(&out)]);
+    let (stdout, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(stdout.contains("no real body has these parameters: m > 0"), "{stdout}");
+    assert!(err.contains("another sign convention") && err.contains("--keep-unphysical"), "{err}");
+    assert!(!out.exists());
+    let o = m16ib(&["identify", "--log", s(&path), "--keep-unphysical", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j = json(&out.join("flipped.payload.json"));
+    assert_eq!(j["physical"], false);
+    assert!(j["violations"][0].as_str().unwrap().starts_with("m > 0"), "{}", j["violations"]);
+}
