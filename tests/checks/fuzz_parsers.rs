@@ -1,6 +1,6 @@
 //! Every input parser fed mutated valid files: the `.trj`, the CSV (with and
 //! without rates, as `dynamics --rates file` and `simulate` read it), the
-//! limits file and the URDF. Each must give a clean error or a result whose
+//! limits file, the payload file and the URDF. Each must give a clean error or a result whose
 //! every number is finite and within the bounds of `m16ib_core::math::consts` —
 //! never a panic, never a NaN.
 //!
@@ -134,6 +134,13 @@ const LIMITS: &str = r#"{ "comment": "my motors",
   "acceleration_deg_s2": [null, 1000, 1000, null, 1e4, 1e4],
   "torque_nm": [1000, 200, 1000, 1000, 1000, 1000] }"#;
 
+const PAYLOAD: &str = r#"{
+  "format": "m16ib-payload", "version": 1, "robot": "m16ib", "samples": 1001,
+  "mass_kg": 7.0035, "com_m": [0.049984, -0.020069, 0.119971],
+  "inertia_kgm2": [0.082457, 0.063743, 0.050964, 0.007011, 0.000359, 0.006146],
+  "std": { "mass_kg": 0.002, "com_m": [0.0002, 0.0002, 0.0002], "inertia_kgm2": [0.004, 0.003, 0.003, 0.002, 0.002, 0.002] },
+  "physical": true, "violations": [], "friction": null }"#;
+
 fn all_finite(v: &[Vector6<f64>]) -> bool {
     v.iter().all(|x| x.iter().all(|y| y.is_finite()))
 }
@@ -189,6 +196,16 @@ proptest! {
     }
 
     #[test]
+    fn a_mutated_payload_file_is_refused_or_read_as_a_real_payload(e in edits()) {
+        let text = mutate(PAYLOAD, &e);
+        if let Ok(p) = m16ib_core::io::payload_file::parse_payload_file(&text) {
+            prop_assert!(p.mass.is_finite() && p.mass >= 0.0);
+            prop_assert!(p.com.iter().chain(p.inertia.iter()).all(|x| x.is_finite()));
+            prop_assert!(Payload::new(p.mass, p.com, p.inertia).is_ok());
+        }
+    }
+
+    #[test]
     fn a_mutated_urdf_is_refused_or_gives_a_finite_robot(e in edits()) {
         let text = mutate(&seeds().urdf, &e);
         if let Ok(robot) = Robot::from_urdf_str(&text, None, None, Payload::point(2.0).unwrap()) {
@@ -209,6 +226,7 @@ fn the_unmutated_seeds_are_read() {
     assert_eq!(trj::parse_trj(&s.trj).unwrap().len(), 26);
     assert_eq!(csv::parse_csv(&s.csv).unwrap().len(), 26);
     assert!(parse_limits(LIMITS, Limits::from_robot(&s.robot)).is_ok());
+    assert_eq!(m16ib_core::io::payload_file::parse_payload_file(PAYLOAD).unwrap().mass, 7.0035);
     assert!(Robot::from_urdf_str(&s.urdf, None, None, Payload::point(2.0).unwrap()).is_ok());
     // The mutations do change the text.
     assert_ne!(mutate(&s.trj, &[Edit::Insert(5, 0)]), s.trj);
