@@ -40,6 +40,10 @@ pub const MARGIN: f64 = 0.01;
 /// Random coefficient sets drawn for the naive motion's figures (the optimiser starts from the first).
 pub const RANDOM_DRAWS: usize = 31;
 
+/// Most sample intervals over which a random coefficient set's condition number is taken (a longer
+/// motion's figures come from this many evenly spaced intervals of its period).
+pub const RANDOM_SAMPLES: usize = 4096;
+
 /// Samples per period on which the optimiser evaluates the condition number and the limits.
 const OPTIMISER_SAMPLES: usize = 128;
 
@@ -90,7 +94,8 @@ pub struct Excitation {
     pub offset: Vector6<f64>,
     /// The condition number of the stacked payload regressor over the output samples.
     pub condition_number: f64,
-    /// The same of each random coefficient set scaled to the same limits, ascending.
+    /// The same of each random coefficient set scaled to the same limits, ascending (over the
+    /// output samples, or [`RANDOM_SAMPLES`] evenly spaced intervals of a longer motion).
     pub random_condition_numbers: Vec<f64>,
     /// The limit the motion's scale reached: joint (0-based) and quantity.
     pub binding: (usize, Quantity),
@@ -333,11 +338,19 @@ pub fn excite(robot: &Robot, spec: &ExciteSpec, limits: &Limits) -> Result<Excit
     let fine = Basis::new(spec.period, spec.harmonics, steps);
     let mut rng = SplitMix(spec.seed);
 
-    // The random coefficient sets, uniform in [−1, 1], and their figures on the output samples.
+    // The random coefficient sets, uniform in [−1, 1], and their figures on the output samples
+    // (on at most RANDOM_SAMPLES of them, evenly spaced, for a long motion).
     let draws: Vec<Vec<f64>> =
         (0..RANDOM_DRAWS).map(|_| (0..dim).map(|_| 2.0 * rng.uniform() - 1.0).collect()).collect();
+    let sparse;
+    let figures = if steps <= RANDOM_SAMPLES {
+        &fine
+    } else {
+        sparse = Basis::new(spec.period, spec.harmonics, RANDOM_SAMPLES);
+        &sparse
+    };
     let mut random_condition_numbers: Vec<f64> =
-        draws.iter().map(|x| objective(robot, &fine, spec, limits, x)).collect();
+        draws.iter().map(|x| objective(robot, figures, spec, limits, x)).collect();
     random_condition_numbers.sort_by(f64::total_cmp);
 
     // (1+1)-ES from the first draw, step σ relative to the coefficients' largest magnitude.
