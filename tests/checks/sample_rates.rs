@@ -225,3 +225,66 @@ fn given_rates_reproduce_the_lift_bit_for_bit() {
     let no_rates = trj::parse_trj(&trj::to_trj_string(&exact)).unwrap().to_trajectory();
     assert!(dynamics(&robot, &no_rates, SampleRates::Given).unwrap_err().to_string().contains("no qd and qdd"));
 }
+
+/// Uneven samples (a recorded stream): the stencils' weights are the uniform formulas' on a
+/// uniform grid, the rates are exact for a quadratic motion (θ̈ for a cubic too), second
+/// order (halving every step quarters the error) and `dynamics` uses them by itself.
+#[test]
+fn uneven_samples_give_second_order_rates_exact_for_quadratics() {
+    use m16ib_core::timing::differentiate::{derivative_weights, rates_on_times};
+    let h = 0.1;
+    let w = derivative_weights(0.0, &[-h, 0.0, h], 1);
+    assert!((w[0] + 0.5 / h).abs() < 1e-12 && w[1].abs() < 1e-12 && (w[2] - 0.5 / h).abs() < 1e-12, "{w:?}");
+    let w = derivative_weights(0.0, &[-h, 0.0, h], 2);
+    assert!((w[0] - 1.0 / (h * h)).abs() < 1e-9 && (w[1] + 2.0 / (h * h)).abs() < 1e-9, "{w:?}");
+    let w = derivative_weights(0.0, &[0.0, h, 2.0 * h, 3.0 * h], 2);
+    let uniform_end = [2.0, -5.0, 4.0, -1.0].map(|c| c / (h * h));
+    assert!(w.iter().zip(uniform_end).all(|(a, b)| (a - b).abs() < 1e-9), "{w:?}");
+
+    // Jittered times: steps between 0.5 h and 1.5 h.
+    let times = |n: usize, h: f64| -> Vec<f64> {
+        let mut t = vec![0.0];
+        for k in 1..n {
+            t.push(t[k - 1] + h * (1.0 + 0.5 * ((k * 7919) % 13) as f64 / 6.0 - 0.5));
+        }
+        t
+    };
+    let t = times(40, 0.05);
+    let poly = |c: [f64; 4]| -> Vec<Vector6<f64>> {
+        t.iter()
+            .map(|&s| Vector6::from_fn(|i, _| c[0] + c[1] * s + c[2] * s * s + c[3] * s * s * s * i as f64))
+            .collect()
+    };
+    let q = poly([0.3, -1.2, 2.5, 0.7]);
+    let (qd, qdd) = rates_on_times(&q, &t).unwrap();
+    for (k, &s) in t.iter().enumerate() {
+        // Joint 0 is quadratic: both exact; joints 1…5 add a cubic term: θ̈ exact.
+        assert!((qd[k][0] - (-1.2 + 5.0 * s)).abs() < 1e-10, "{k}: {}", qd[k][0]);
+        for i in 0..6 {
+            let exact = 5.0 + 6.0 * 0.7 * s * i as f64;
+            assert!((qdd[k][i] - exact).abs() < 1e-8, "{k}, {i}: {} vs {exact}", qdd[k][i]);
+        }
+    }
+    // Second order: sin sampled at t = u + 0.2·sin(3u) (steps varying by ±60 %) for uniform
+    // u, with half the steps in u.
+    let error = |h: f64| {
+        let t: Vec<f64> =
+            (0..=(2.0 / h).round() as usize).map(|k| k as f64 * h).map(|u| u + 0.2 * (3.0 * u).sin()).collect();
+        let q: Vec<_> = t.iter().map(|&s| Vector6::repeat((3.0 * s).sin())).collect();
+        let (qd, qdd) = rates_on_times(&q, &t).unwrap();
+        let e1 = t.iter().zip(&qd).map(|(&s, v)| (v[0] - 3.0 * (3.0 * s).cos()).abs()).fold(0.0, f64::max);
+        let e2 = t.iter().zip(&qdd).map(|(&s, v)| (v[0] + 9.0 * (3.0 * s).sin()).abs()).fold(0.0, f64::max);
+        (e1, e2)
+    };
+    let (a, b) = (error(0.02), error(0.01));
+    assert!((a.0 / b.0) > 3.0 && (a.1 / b.1) > 3.0, "{a:?} {b:?}");
+    // dynamics on uneven samples: the torques of the exact rates, to the stencils' error.
+    let robot = Robot::m16ib(2.0);
+    let input = Trajectory { dt: (t[39] - t[0]) / 39.0, t: t.clone(), q: q.clone(), ..Default::default() };
+    let out = dynamics(&robot, &input, SampleRates::Central).unwrap();
+    assert_eq!((out.qd.clone(), out.qdd.clone()), (qd, qdd));
+    let e = dynamics(&robot, &input, SampleRates::Backward).unwrap_err().to_string();
+    assert!(e.contains("uneven"), "{e}");
+    let e = rates_on_times(&q[..4], &[0.0, 0.1, 0.1, 0.2]).unwrap_err().to_string();
+    assert!(e.contains("sample 2") && e.contains("increase"), "{e}");
+}

@@ -5,21 +5,21 @@
 
 use std::path::Path;
 
-use crate::io::csv::read_csv;
+use crate::io::csv::{read_csv, TIME_TOLERANCE};
 use crate::io::trj::read_trj;
 use crate::kinematics::rates::{finite_difference_rates, RateMethod};
 use crate::math::choice::Choice;
 use crate::math::consts::{JOB_BYTES_PER_SAMPLE, MAX_JOB_BYTES};
 use crate::math::error::{self, Error, Number, Result};
 use crate::model::robot::Robot;
-use crate::timing::differentiate::central_difference_rates;
+use crate::timing::differentiate::{central_difference_rates, is_uniform, rates_on_times};
 use crate::timing::trajectory::Trajectory;
 
 /// Where θ̇ and θ̈ come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum SampleRates {
     /// Second-order central differences, one-sided at the ends
-    /// ([`central_difference_rates`]); needs ≥ 4 samples.
+    /// ([`central_difference_rates`]; on uneven samples [`rates_on_times`]); needs ≥ 4 samples.
     #[default]
     Central,
     /// The report's backward differences θ̇_k = (θ_k − θ_{k−1})/dt, θ̇_0 = 0 (first order, lagging dt/2).
@@ -98,7 +98,16 @@ pub fn dynamics(robot: &Robot, input: &Trajectory, rates: SampleRates) -> Result
     if let Some(o) = input.first_out_of_bounds() {
         return Err(Error::invalid("trajectory", format!("sample {}", o.sample), o.to_string()));
     }
+    let uniform = is_uniform(&input.t, input.dt, TIME_TOLERANCE);
+    if !uniform && matches!(rates, SampleRates::Backward | SampleRates::BackwardFiltered) {
+        return Err(Error::invalid(
+            "rates",
+            rates.name(),
+            "needs uniform samples; these are uneven (a recorded stream): use `central`, or resample them",
+        ));
+    }
     let (qd, qdd) = match rates {
+        SampleRates::Central if !uniform => rates_on_times(&input.q, &input.t)?,
         SampleRates::Central => central_difference_rates(&input.q, input.dt)?,
         SampleRates::Backward => finite_difference_rates(&input.q, input.dt, RateMethod::FiniteDifference),
         SampleRates::BackwardFiltered => {

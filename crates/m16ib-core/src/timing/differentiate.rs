@@ -1,5 +1,6 @@
-//! Joint rates θ̇ and accelerations θ̈ from uniformly sampled angles θ_k,
-//! second-order accurate everywhere, ends included.
+//! Joint rates θ̇ and accelerations θ̈ from sampled angles θ_k, second-order
+//! accurate everywhere, ends included: on a uniform grid by the stencils below, on an
+//! uneven one (a recorded `JointState` stream) by [`rates_on_times`].
 //!
 //! With h = dt and θ_k = θ(t_k), Taylor expansion gives (interior, 0 < k < N−1):
 //!
@@ -68,4 +69,86 @@ pub fn central_difference_rates(q: &[Vector6<f64>], dt: f64) -> Result<SampledRa
         })
         .collect();
     Ok((qd, qdd))
+}
+
+/// The weights w_j of the `order`-th derivative at `x0` of the polynomial through the points
+/// `x` (f⁽ᵐ⁾(x0) ≈ Σ w_j f(x_j)), by Fornberg's recursion ("Generation of finite difference
+/// formulas on arbitrarily spaced grids", Mathematics of Computation 51, 1988).
+pub fn derivative_weights(x0: f64, x: &[f64], order: usize) -> Vec<f64> {
+    let n = x.len();
+    // c[j][m]: weight of point j for derivative m, over the points seen so far.
+    let mut c = vec![vec![0.0; order + 1]; n];
+    c[0][0] = 1.0;
+    let mut c1 = 1.0;
+    let mut c4 = x[0] - x0;
+    for i in 1..n {
+        let mn = i.min(order);
+        let mut c2 = 1.0;
+        let c5 = c4;
+        c4 = x[i] - x0;
+        for j in 0..i {
+            let c3 = x[i] - x[j];
+            c2 *= c3;
+            if j == i - 1 {
+                for m in (1..=mn).rev() {
+                    c[i][m] = c1 * (m as f64 * c[i - 1][m - 1] - c5 * c[i - 1][m]) / c2;
+                }
+                c[i][0] = -c1 * c5 * c[i - 1][0] / c2;
+            }
+            for m in (1..=mn).rev() {
+                c[j][m] = (c4 * c[j][m] - m as f64 * c[j][m - 1]) / c3;
+            }
+            c[j][0] = c4 * c[j][0] / c3;
+        }
+        c1 = c2;
+    }
+    c.iter().map(|w| w[order]).collect()
+}
+
+/// (θ̇_k, θ̈_k) of angles sampled at increasing, not necessarily uniform times `t`: θ̇ from
+/// the three-point stencil around each sample (k − 1, k, k + 1; one-sided at the ends), θ̈
+/// from a four-point stencil (k − 1 … k + 2, shifted inside at the ends), both second-order
+/// accurate and exact for a quadratic motion (θ̈ also for a cubic), with the weights of
+/// [`derivative_weights`]. On a uniform grid θ̇ is [`central_difference_rates`]' θ̇.
+///
+/// ```
+/// use nalgebra::Vector6;
+/// // θ = t² on an uneven grid is differentiated exactly.
+/// let t = [0.0, 0.1, 0.25, 0.3, 0.5, 0.52];
+/// let q: Vec<_> = t.iter().map(|&t| Vector6::repeat(t * t)).collect();
+/// let (qd, qdd) = m16ib_core::timing::differentiate::rates_on_times(&q, &t).unwrap();
+/// assert!((qd[2][0] - 0.5).abs() < 1e-12 && (qdd[5][0] - 2.0).abs() < 1e-9);
+/// ```
+pub fn rates_on_times(q: &[Vector6<f64>], t: &[f64]) -> Result<SampledRates> {
+    let n = q.len();
+    if n < MIN_SAMPLES || t.len() != n {
+        return Err(Error::invalid(
+            "rates",
+            "central",
+            format!("second-order differences need at least {MIN_SAMPLES} samples and one time each, the trajectory has {n}"),
+        ));
+    }
+    if let Some(k) =
+        (1..n).find(|&k| t[k].partial_cmp(&t[k - 1]) != Some(std::cmp::Ordering::Greater) || !t[k].is_finite())
+    {
+        return Err(Error::invalid(
+            "t",
+            format!("sample {k}"),
+            format!("times must increase: t = {} s after {} s", t[k], t[k - 1]),
+        ));
+    }
+    let stencil = |k: usize, len: usize, q: &[Vector6<f64>], order: usize| {
+        let s = k.saturating_sub(1).min(n - len);
+        let w = derivative_weights(t[k], &t[s..s + len], order);
+        w.iter().zip(&q[s..s + len]).fold(Vector6::zeros(), |acc, (w, q)| acc + *w * q)
+    };
+    let qd = (0..n).map(|k| stencil(k, 3, q, 1)).collect();
+    let qdd = (0..n).map(|k| stencil(k, 4, q, 2)).collect();
+    Ok((qd, qdd))
+}
+
+/// Whether `t` is sampled uniformly at `dt` within `tolerance`·dt (t_k = t_0 + k·dt).
+pub fn is_uniform(t: &[f64], dt: f64, tolerance: f64) -> bool {
+    let t0 = t.first().copied().unwrap_or(0.0);
+    t.iter().enumerate().all(|(k, &tk)| (tk - (t0 + k as f64 * dt)).abs() <= tolerance * dt)
 }
