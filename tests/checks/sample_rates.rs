@@ -260,9 +260,9 @@ fn uneven_samples_give_second_order_rates_exact_for_quadratics() {
     for (k, &s) in t.iter().enumerate() {
         // Joint 0 is quadratic: both exact; joints 1…5 add a cubic term: θ̈ exact.
         assert!((qd[k][0] - (-1.2 + 5.0 * s)).abs() < 1e-10, "{k}: {}", qd[k][0]);
-        for i in 0..6 {
+        for (i, got) in qdd[k].iter().enumerate() {
             let exact = 5.0 + 6.0 * 0.7 * s * i as f64;
-            assert!((qdd[k][i] - exact).abs() < 1e-8, "{k}, {i}: {} vs {exact}", qdd[k][i]);
+            assert!((got - exact).abs() < 1e-8, "{k}, {i}: {got} vs {exact}");
         }
     }
     // Second order: sin sampled at t = u + 0.2·sin(3u) (steps varying by ±60 %) for uniform
