@@ -97,7 +97,8 @@ pub struct RobotArgs {
     pub payload_file: Option<PathBuf>,
 }
 
-/// `--no-mcap`, `--no-plots` and the live view, shared by `lift`, `dynamics`, `simulate` and `retime`.
+/// `--no-mcap`, `--no-plots`, `--ros2` and the live view, shared by `lift`, `dynamics`,
+/// `simulate`, `retime` and `excite`.
 #[derive(Debug, Args)]
 pub struct VisualArgs {
     /// Do not write the Foxglove log and layout (STEM.mcap, STEM.layout.json).
@@ -106,6 +107,11 @@ pub struct VisualArgs {
     /// Do not write the PNG figures in plots/.
     #[arg(long)]
     pub no_plots: bool,
+    /// Also write STEM.ros2.mcap: the motion as a ROS 2 bag (rosbag2's MCAP storage) with the
+    /// plan as a trajectory_msgs/JointTrajectory on /joint_trajectory, the samples as
+    /// sensor_msgs/JointState on /joint_states and the URDF on /robot_description.
+    #[arg(long)]
+    pub ros2: bool,
     /// After writing the outputs, serve the motion live to the Foxglove app (Open connection →
     /// Foxglove WebSocket) on HOST:PORT (default 127.0.0.1:8765; port 0: any free port), played
     /// when a viewer subscribes, again and again until Ctrl-C.

@@ -141,6 +141,12 @@ pub fn write_run<'a>(
         None => None,
     };
     let mut files = files;
+    if visuals.ros2 {
+        let name = format!("{stem}.ros2.mcap");
+        let joints = &robot.names().joints;
+        let bag = m16ib_ros2::to_ros2_mcap(traj, joints, &m16ib_core::io::urdf_export::to_urdf_string(robot), &name)?;
+        files.push((name, bag));
+    }
     if !visuals.no_mcap {
         let layout = if run.plan.is_some() { layout_json_with_plan(robot) } else { layout_json(robot) };
         files.push((format!("{stem}.layout.json"), layout.into_bytes()));
