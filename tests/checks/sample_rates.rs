@@ -288,3 +288,32 @@ fn uneven_samples_give_second_order_rates_exact_for_quadratics() {
     let e = rates_on_times(&q[..4], &[0.0, 0.1, 0.1, 0.2]).unwrap_err().to_string();
     assert!(e.contains("sample 2") && e.contains("increase"), "{e}");
 }
+
+/// Uneven samples onto a uniform grid: a linear motion and the linear extras exactly, a
+/// smooth one to the spline's O(h⁴) away from the natural ends; bad periods refused by name.
+#[test]
+fn uneven_samples_resample_onto_a_uniform_grid() {
+    use m16ib_core::timing::resample::resample;
+    let t: Vec<f64> = (0..200).map(|k| k as f64 * 0.01 + 0.003 * ((k * 37 % 11) as f64 / 10.0)).collect();
+    let q: Vec<_> = t
+        .iter()
+        .map(|&s| Vector6::from_fn(|i, _| 0.3 * i as f64 - 1.1 * s + (2.0 * s).sin() * (i == 5) as u8 as f64))
+        .collect();
+    let extra: Vec<_> = t.iter().map(|&s| Vector6::repeat(4.0 - 2.0 * s)).collect();
+    let traj = Trajectory { t: t.clone(), q, ..Default::default() };
+    let (out, ex) = resample(&traj, &extra, 0.005).unwrap();
+    assert_eq!(out.len(), ((t[199] - t[0]) / 0.005 + 1e-9).floor() as usize + 1);
+    for (k, (&s, q)) in out.t.iter().zip(&out.q).enumerate() {
+        assert!((s - (t[0] + k as f64 * 0.005)).abs() < 1e-12);
+        for i in 0..5 {
+            assert!((q[i] - (0.3 * i as f64 - 1.1 * s)).abs() < 1e-12, "{k}, {i}");
+        }
+        if s > 0.2 && s < t[199] - 0.2 {
+            assert!((q[5] - (1.5 - 1.1 * s + (2.0 * s).sin())).abs() < 1e-8, "{k}: {}", q[5]);
+        }
+        assert!((ex[k][0] - (4.0 - 2.0 * s)).abs() < 1e-12);
+    }
+    for dt in [0.0, -1.0, f64::NAN, 1e-9, 10.0] {
+        assert!(resample(&traj, &extra, dt).unwrap_err().to_string().contains("resample"), "{dt}");
+    }
+}

@@ -97,6 +97,28 @@ pub struct RobotArgs {
     pub payload_file: Option<PathBuf>,
 }
 
+/// `--bag`, `--topic`, `--index` and `--resample`: a ROS 2 bag as the input of `dynamics`,
+/// `retime`, `simulate` and `identify`, instead of their file.
+#[derive(Debug, Args, Clone, Default)]
+pub struct BagArgs {
+    /// A ROS 2 bag instead of the file: rosbag2's MCAP storage (a .mcap file, or the bag
+    /// folder holding one), with trajectory_msgs/JointTrajectory, moveit_msgs/DisplayTrajectory
+    /// or sensor_msgs/JointState messages; joints matched to the robot's by name.
+    #[arg(long, value_name = "FILE.mcap|DIR")]
+    pub bag: Option<PathBuf>,
+    /// With --bag: the topic (default: the only one of a type m16ib reads).
+    #[arg(long, value_name = "NAME", requires = "bag")]
+    pub topic: Option<String>,
+    /// With --bag: the plan on a trajectory topic, 0-based (default: the last).
+    #[arg(long, value_name = "N", requires = "bag")]
+    pub index: Option<usize>,
+    /// With --bag: resample the samples at this period first (s; the angles by a natural
+    /// cubic spline in time). Without it, uneven samples keep their times and the rates
+    /// come from the uneven-grid stencils.
+    #[arg(long, value_name = "S", requires = "bag", value_parser = finite_f64, allow_hyphen_values = true)]
+    pub resample: Option<f64>,
+}
+
 /// `--no-mcap`, `--no-plots`, `--ros2` and the live view, shared by `lift`, `dynamics`,
 /// `simulate`, `retime` and `excite`.
 #[derive(Debug, Args)]

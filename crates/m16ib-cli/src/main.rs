@@ -19,6 +19,7 @@ macro_rules! say_raw {
 
 mod args;
 mod commands;
+mod motion_input;
 mod outdir;
 mod outputs;
 mod robot_arg;

@@ -40,8 +40,24 @@ pub fn summarise(
     duty: &DrivesArgs,
     command: &str,
 ) -> Result<(Trajectory, Summary, String)> {
+    summarise_measured(robot, limits, traj, drives, duty, command, &[])
+}
+
+/// [`summarise`] of a recorded motion with its `measured` torques (none: as [`summarise`]).
+pub fn summarise_measured(
+    robot: &Robot,
+    limits: &Limits,
+    traj: Trajectory,
+    drives: Option<&Drives>,
+    duty: &DrivesArgs,
+    command: &str,
+    measured: &[nalgebra::Vector6<f64>],
+) -> Result<(Trajectory, Summary, String)> {
     let (traj, summary) = Summary::judge(robot, limits, traj, drives, duty.dwell)?;
-    let summary = summary.with_reducer_duty(duty.service, duty.life_target)?;
+    let mut summary = summary.with_reducer_duty(duty.service, duty.life_target)?;
+    if !measured.is_empty() {
+        summary = summary.with_measured(&traj, measured)?;
+    }
     let json = summary_json::to_json_string(&summary, robot, command)?;
     Ok((traj, summary, json))
 }

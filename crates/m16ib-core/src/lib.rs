@@ -67,7 +67,8 @@
 //! |  | [`regressor`](dynamics::regressor) | the payload's torques as Y_p(θ, θ̇, θ̈)·π, linear in its ten inertial parameters |
 //! |  | [`reducer`](dynamics::reducer) | each reducer's life and load over a motion (the RV and strain-wave makers' formulas) |
 //! | [`timing`] | [`path`](timing::path) | the report's straight-line path and its s(t) profile |
-//! |  | [`differentiate`](timing::differentiate) | second-order θ̇, θ̈ from samples |
+//! |  | [`differentiate`](timing::differentiate) | second-order θ̇, θ̈ from samples, uniform or uneven |
+//! |  | [`resample`](timing::resample) | uneven samples onto a uniform grid (natural cubic spline in time) |
 //! |  | [`spline`](timing::spline) | the C² joint path through samples (natural cubic spline, chord-length knots) |
 //! |  | [`topp`](timing::topp) | time-optimal path parameterisation by reachability analysis (TOPP-RA) |
 //! |  | [`trajectory`](timing::trajectory) | the sampled result: t, θ, θ̇, θ̈, τ (and every member's state) |

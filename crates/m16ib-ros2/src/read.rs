@@ -201,11 +201,11 @@ pub fn read_bag(path: &Path, joints: &[String; NJ], spec: &BagSpec<'_>) -> Resul
             }
         })?;
     parse_bag(&bytes, joints, spec).map_err(|e| match e {
-        Error::InvalidParameter { name, value, reason } if value == "the file" => {
-            Error::InvalidParameter { name, value: file.display().to_string(), reason }
+        Error::InvalidParameter { name: "bag", value, reason } if value == "the file" => {
+            Error::InvalidParameter { name: "bag", value: file.display().to_string(), reason }
         }
-        Error::InvalidParameter { name, value, reason } => {
-            Error::InvalidParameter { name, value: format!("{}: {value}", file.display()), reason }
+        Error::InvalidParameter { name: "bag", value, reason } => {
+            Error::InvalidParameter { name: "bag", value: format!("{}: {value}", file.display()), reason }
         }
         other => other,
     })
@@ -372,10 +372,9 @@ fn choose<'t>(topics: &'t [Topic<'_>], wanted: Option<&str>) -> Result<&'t Topic
                 if all.is_empty() { "none".into() } else { list(&all) }
             ),
         )),
-        _ => Err(Error::invalid(
-            "topic",
-            "(none given)",
-            format!("the bag has several topics m16ib could read: {}; choose one with --topic", list(&candidates)),
+        _ => Err(invalid(
+            "the file",
+            format!("has several topics m16ib could read: {}; choose one with --topic", list(&candidates)),
         )),
     }
 }

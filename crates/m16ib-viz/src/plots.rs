@@ -475,6 +475,44 @@ pub fn tracking_error_figure(robot: &Robot, t: &[f64], err: &[nalgebra::Vector6<
     Ok(Figure { file_name: "tracking_error.png", title: "Tracking error", png: c.to_png()? })
 }
 
+/// A recorded motion's measured joint torques (solid) beside those m16ib computes for it
+/// (dashed, the same colour): `fig17_measured_torques.png`.
+pub fn measured_torque_figure(robot: &Robot, traj: &Trajectory, measured: &[nalgebra::Vector6<f64>]) -> Result<Figure> {
+    let n = traj.len();
+    if n == 0 || measured.len() != n || traj.tau.len() != n || !measured.iter().all(|e| e.iter().all(|x| x.is_finite()))
+    {
+        return Err(Error::invalid(
+            "measured torque",
+            format!("{} samples", measured.len()),
+            "needs one finite torque per sample",
+        ));
+    }
+    let subtitle =
+        format!("{}, {} samples; solid: measured, dashed: computed", m16ib_core::model::presets::title(robot), n);
+    let mut series = Vec::new();
+    for i in 0..NJ {
+        let name = &robot.names().joints[i];
+        series.push(Series {
+            label: format!("{name} measured"),
+            color: COLORS[i],
+            dash: &[],
+            y: measured.iter().map(|v| v[i]).collect(),
+        });
+        series.push(Series {
+            label: format!("{name} computed"),
+            color: COLORS[i],
+            dash: &[8.0, 5.0],
+            y: traj.tau.iter().map(|v| v[i]).collect(),
+        });
+    }
+    let c = time_chart("Measured and computed joint torques", &subtitle, "torque (N·m)", &traj.t, &series);
+    Ok(Figure {
+        file_name: "fig17_measured_torques.png",
+        title: "Measured and computed joint torques",
+        png: c.to_png()?,
+    })
+}
+
 /// Fig. 13, with drives: per motor the operating points (|ω_m|, |τ_m|) of
 /// every sample (rpm, N·m), beside the motor's rated torque (dashed), peak
 /// torque (solid) and top speed (vertical), where the drives give them:

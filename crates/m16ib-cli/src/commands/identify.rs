@@ -12,7 +12,8 @@ use m16ib_core::jobs::identify::{identify_payload, to_json_string, IdentifySpec}
 use m16ib_core::math::choice::Choice;
 use m16ib_core::{Error, Result};
 
-use crate::args::{choice, finite_f64, ChainArgs, RobotArgs};
+use crate::args::{choice, finite_f64, BagArgs, ChainArgs, RobotArgs};
+use crate::motion_input::read_input;
 use crate::outputs;
 use crate::robot_arg::load_robot;
 
@@ -20,8 +21,12 @@ use crate::robot_arg::load_robot;
 pub struct IdentifyArgs {
     /// The log: a CSV with columns t, q1…q6 and tau1…tau6, the torques measured (N·m, joint
     /// side), sampled uniformly; qd1…qd6 and qdd1…qdd6 optional; in any order (lift.csv's names).
-    #[arg(long, value_name = "FILE.csv")]
-    pub log: PathBuf,
+    #[arg(long, value_name = "FILE.csv", required_unless_present = "bag", conflicts_with = "bag")]
+    pub log: Option<PathBuf>,
+    /// A ROS 2 bag instead of the CSV: a sensor_msgs/JointState stream whose effort holds the
+    /// measured torques (with --topic, --resample as for `dynamics --bag`).
+    #[command(flatten)]
+    pub bag: BagArgs,
     /// The robot, modelled without the payload.
     #[command(flatten)]
     pub chain: ChainArgs,
@@ -50,12 +55,22 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
     let robot_args =
         RobotArgs { chain: a.chain.clone(), mass: 0.0, payload_com: None, payload_inertia: None, payload_file: None };
     let (robot, _) = load_robot(&robot_args, false)?;
-    let stem = outputs::stem_of(&a.log, "log")?;
-    let log = read_trajectory(&a.log)?;
-    if log.tau.len() != log.len() {
+    let input = read_input(a.log.as_deref(), "log", &a.bag, &robot, read_trajectory)?;
+    let stem = input.stem.clone();
+    let mut log = input.traj;
+    if a.bag.bag.is_some() {
+        if input.measured.len() != log.len() {
+            return Err(Error::invalid(
+                "bag",
+                &input.label,
+                "has no effort in its joint states: the measured torques are needed (a JointState stream with effort)",
+            ));
+        }
+        log.tau = input.measured;
+    } else if log.tau.len() != log.len() {
         return Err(Error::invalid(
             "log",
-            a.log.display(),
+            input.path.display(),
             "has no tau1…tau6 columns: the measured torques are needed",
         ));
     }
@@ -78,7 +93,7 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
     let computed = started.elapsed();
     say!(
         "m16ib identify: {}, {} samples at dt {} s, {} rates, robot '{}' without payload",
-        a.log.display(),
+        input.label,
         e.samples,
         log.dt,
         rates.name(),
@@ -144,7 +159,7 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
         if !a.keep_unphysical {
             return Err(Error::invalid(
                 "log",
-                a.log.display(),
+                input.path.display(),
                 "gives an estimate no real body has (above): torques of another sign convention (the motors' side, \
                  or negated), a robot model that is not the arm's, or a motion that excites the payload too \
                  little; nothing is written (--keep-unphysical writes it, with \"physical\": false)",

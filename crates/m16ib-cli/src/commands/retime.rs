@@ -9,7 +9,8 @@ use m16ib_core::jobs::dynamics::read_trajectory;
 use m16ib_core::jobs::retime::{retime, RetimeSpec};
 use m16ib_core::{io::csv, io::trj, Result};
 
-use crate::args::{finite_f64, DrivesArgs, LimitsArgs, RobotArgs, VisualArgs};
+use crate::args::{finite_f64, BagArgs, DrivesArgs, LimitsArgs, RobotArgs, VisualArgs};
+use crate::motion_input::read_input;
 use crate::outputs;
 use crate::robot_arg::load_robot;
 use crate::verdict;
@@ -19,8 +20,11 @@ use crate::verdict;
 pub struct RetimeArgs {
     /// The path: a .trj file or a CSV as `lift` writes it; its joint samples, interpolated
     /// by a natural cubic spline at chord-length knots.
-    #[arg(long, value_name = "FILE")]
-    pub trj: PathBuf,
+    #[arg(long, value_name = "FILE", required_unless_present = "bag", conflicts_with = "bag")]
+    pub trj: Option<PathBuf>,
+    /// A ROS 2 bag instead of the file: the path through its samples (a MoveIt plan's points).
+    #[command(flatten)]
+    pub bag: BagArgs,
     #[command(flatten)]
     pub robot: RobotArgs,
     /// Grid intervals of TOPP-RA (default: doubled from 100 until the duration changes by
@@ -48,8 +52,9 @@ pub fn run(a: &RetimeArgs) -> Result<ExitCode> {
     let payload_kg = crate::robot_arg::payload(&a.robot)?.mass;
     let limits = verdict::load(&a.limits, &robot)?;
     let drives = verdict::load_drives(&a.drives)?;
-    let stem = format!("{}.retimed", outputs::stem_of(&a.trj, "trj")?);
-    let input = read_trajectory(&a.trj)?;
+    let source = read_input(a.trj.as_deref(), "trj", &a.bag, &robot, read_trajectory)?;
+    let stem = format!("{}.retimed", source.stem);
+    let input = source.traj;
     let spec = RetimeSpec { grid: a.grid, dt: a.dt.unwrap_or(input.dt) };
     let r = retime(&robot, &input, &limits, drives.as_ref(), &spec)?;
     let duration = r.profile.duration() * r.slowdown;
@@ -71,7 +76,7 @@ pub fn run(a: &RetimeArgs) -> Result<ExitCode> {
 
     say!(
         "m16ib retime: {}, {} kg: the fastest motion along its path takes {duration:.6} s (the input: {} s)",
-        a.trj.display(),
+        source.label,
         payload_kg,
         input.t.last().copied().unwrap_or(0.0) - input.t.first().copied().unwrap_or(0.0)
     );

@@ -10,16 +10,22 @@ use m16ib_core::io::drives_file::read_drives;
 use m16ib_core::jobs::simulate::{geared, simulate, to_csv_string, Gains, SimOptions, DEFAULT_BANDWIDTH_HZ};
 use m16ib_core::{Error, Result, NJ};
 
-use crate::args::{vec6, RobotArgs, VisualArgs};
+use crate::args::{vec6, BagArgs, RobotArgs, VisualArgs};
+use crate::motion_input::read_input;
 use crate::outputs::{self, write_run, Run};
 use crate::robot_arg::load_robot;
+use m16ib_core::jobs::dynamics::{dynamics, SampleRates};
 
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct SimulateArgs {
     /// The plan: a CSV with the columns `m16ib lift` or `m16ib dynamics` writes (t, q, qd, qdd, tau).
-    #[arg(long, value_name = "FILE.csv")]
-    pub csv: PathBuf,
+    #[arg(long, value_name = "FILE.csv", required_unless_present = "bag", conflicts_with = "bag")]
+    pub csv: Option<PathBuf>,
+    /// A ROS 2 bag instead of the CSV: the plan's torques are computed from its samples (its
+    /// velocities and accelerations when it gives them); uneven samples need --resample.
+    #[command(flatten)]
+    pub bag: BagArgs,
     #[command(flatten)]
     pub robot: RobotArgs,
     /// Proportional gains K_p (N·m/rad), one per joint (default: each joint critically damped
@@ -51,8 +57,23 @@ pub fn run(a: &SimulateArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let (robot, _) = load_robot(&a.robot, false)?;
     let payload_kg = crate::robot_arg::payload(&a.robot)?.mass;
-    let stem = format!("{}.sim", outputs::stem_of(&a.csv, "csv")?);
-    let plan = read_csv(&a.csv)?;
+    let input = read_input(a.csv.as_deref(), "csv", &a.bag, &robot, read_csv)?;
+    let stem = format!("{}.sim", input.stem);
+    let label = input.label.clone();
+    let plan = if a.bag.bag.is_some() {
+        if !input.uniform {
+            return Err(Error::invalid(
+                "bag",
+                &input.label,
+                "simulate integrates at the plan's sample period: uneven samples need --resample DT",
+            ));
+        }
+        let t = &input.traj;
+        let given = t.qd.len() == t.len() && t.qdd.len() == t.len();
+        dynamics(&robot, t, if given { SampleRates::Given } else { SampleRates::Central })?
+    } else {
+        input.traj
+    };
     // With drives: the rotors' inertia joins the arm's, their torque the plan's feed-forward.
     let (robot, plan) = match &a.drives {
         Some(path) => geared(&robot, &plan, &read_drives(path)?)?,
@@ -61,7 +82,7 @@ pub fn run(a: &SimulateArgs) -> Result<ExitCode> {
     let gains = if a.open_loop {
         Gains::zero()
     } else {
-        let q0 = plan.q.first().ok_or_else(|| Error::invalid("csv", a.csv.display(), "holds no sample"))?;
+        let q0 = plan.q.first().ok_or_else(|| Error::invalid("csv", &label, "holds no sample"))?;
         let default = Gains::critically_damped(&robot, q0, DEFAULT_BANDWIDTH_HZ);
         Gains { kp: a.kp.unwrap_or(default.kp), kd: a.kd.unwrap_or(default.kd) }
     };
@@ -79,7 +100,7 @@ pub fn run(a: &SimulateArgs) -> Result<ExitCode> {
 
     say!(
         "m16ib simulate: {}, {} kg, {} samples at dt {} s, RK4 with {} steps per sample ({} s), {}",
-        a.csv.display(),
+        label,
         payload_kg,
         sim.traj.len(),
         plan.dt,

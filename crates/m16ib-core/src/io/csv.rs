@@ -7,8 +7,8 @@
 //!
 //! [`parse_csv`] reads such a file back strictly, its columns found by name in any
 //! order: `t` and `q1..q6` are needed, and any of the other blocks (`qd`, `qdd`,
-//! `tau`, `tau_motor`, `speed_motor`) whole or not at all, each column once and no
-//! other (so `t,q1..q6` alone is a trajectory without rates, and a log
+//! `tau`, `tau_motor`, `speed_motor`, and `tau_measured`, `tau_residual`, which it
+//! skips) whole or not at all, each column once and no other (so `t,q1..q6` alone is a trajectory without rates, and a log
 //! `t,q1..q6,tau1..tau6` carries measured torques); every row holds as many finite numbers as the
 //! header has columns (spaces and tabs around a field and at the end of a
 //! line are allowed, no other whitespace or control character), each within
@@ -31,6 +31,10 @@ pub const TIME_TOLERANCE: f64 = 1e-6;
 
 /// The six-vector columns of the CSV, in order.
 pub const COLUMNS: [&str; 6] = ["q", "qd", "qdd", "tau", "tau_motor", "speed_motor"];
+
+/// The columns `dynamics` adds for a recorded motion (the measured torque and the residual
+/// measured − computed, N·m): known to the reader, which skips them.
+pub const MEASURED_COLUMNS: [&str; 2] = ["tau_measured", "tau_residual"];
 
 /// The CSV header line with every column (without newline).
 pub fn header() -> String {
@@ -69,6 +73,26 @@ pub fn table(names: &[&str], t: &[f64], columns: &[&[Vector6<f64>]]) -> String {
 /// plain notation would be long (|x| < 1e-5 or ≥ 1e16).
 pub fn push_f64(s: &mut String, x: f64) {
     let _ = write!(s, "{}", Number(x));
+}
+
+/// [`to_csv_string`] with the measured torques of a recorded motion and the residuals
+/// (measured − computed) after its columns ([`MEASURED_COLUMNS`]).
+pub fn to_csv_string_with_measured(traj: &Trajectory, measured: &[Vector6<f64>]) -> String {
+    if measured.len() != traj.len() || traj.tau.len() != traj.len() {
+        return to_csv_string(traj);
+    }
+    let residual: Vec<Vector6<f64>> = measured.iter().zip(&traj.tau).map(|(m, t)| m - t).collect();
+    let all: [&[Vector6<f64>]; 8] =
+        [&traj.q, &traj.qd, &traj.qdd, &traj.tau, &traj.tau_motor, &traj.speed_motor, measured, &residual];
+    let mut names: Vec<&str> = COLUMNS.to_vec();
+    let mut columns: Vec<&[Vector6<f64>]> = all[..6].to_vec();
+    if traj.tau_motor.is_empty() {
+        names.truncate(4);
+        columns.truncate(4);
+    }
+    names.extend(MEASURED_COLUMNS);
+    columns.extend([all[6], all[7]]);
+    table(&names, &traj.t, &columns)
 }
 
 /// The CSV text of `traj`: t, q, qd, qdd, tau, and the motor columns when it has them.
@@ -114,7 +138,7 @@ pub fn parse_csv(text: &str) -> Result<Trajectory> {
             )));
         }
         // The row in lift.csv's order: t, then the six values of each block.
-        let mut row = [0.0; 1 + 6 * COLUMNS.len()];
+        let mut row = [0.0; 1 + 6 * (COLUMNS.len() + MEASURED_COLUMNS.len())];
         for (c, (f, &at)) in fields.iter().zip(&place).enumerate() {
             row[at] = finite(f, || format!("column {} ({})", c + 1, cols[c])).map_err(err)?;
         }
@@ -167,7 +191,8 @@ pub fn parse_csv(text: &str) -> Result<Trajectory> {
 /// block with some of its six columns only, no `t` or no `q1..q6`.
 fn column_places(cols: &[&str]) -> std::result::Result<Vec<usize>, String> {
     let full = header();
-    let names: Vec<&str> = full.split(',').collect();
+    let known = header_of(&[&COLUMNS[..], &MEASURED_COLUMNS[..]].concat());
+    let names: Vec<&str> = known.split(',').collect();
     let mut place = Vec::with_capacity(cols.len());
     for (c, name) in cols.iter().enumerate() {
         let Some(at) = names.iter().position(|n| n == name) else {
@@ -185,7 +210,7 @@ fn column_places(cols: &[&str]) -> std::result::Result<Vec<usize>, String> {
     if !place.contains(&0) {
         return Err(format!("no column `t` (the sample times, s): the header is `{}`", cols.join(",")));
     }
-    for (b, block) in COLUMNS.iter().enumerate() {
+    for (b, block) in COLUMNS.iter().chain(&MEASURED_COLUMNS).enumerate() {
         let present: Vec<usize> = (1..=6).filter(|i| place.contains(&(6 * b + i))).collect();
         if (b == 0 || !present.is_empty()) && present.len() < 6 {
             let missing = (1..=6).find(|i| !present.contains(i)).unwrap_or(1);

@@ -70,6 +70,55 @@ pub struct Summary {
     pub motors: Option<Motors>,
     /// The reducer figures, with drives that have reducer data.
     pub reducers: Option<Reducers>,
+    /// The measured torques beside the computed ones, for a recorded motion
+    /// ([`Summary::with_measured`]).
+    pub measured: Option<MeasuredTorque>,
+}
+
+/// Measured joint torques (a recorded `effort`) against the computed τ, per joint (N·m).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeasuredTorque {
+    /// Largest |τ_measured|.
+    pub peak_measured: [f64; NJ],
+    /// RMS of the residual τ_measured − τ.
+    pub rms_residual: [f64; NJ],
+    /// Mean of the residual (a bias: friction, a payload off the model).
+    pub mean_residual: [f64; NJ],
+    /// Largest |τ_measured − τ| and its time (s).
+    pub max_residual: [(f64, f64); NJ],
+}
+
+impl MeasuredTorque {
+    /// The figures of `measured` (one per sample of `traj`) against `traj.tau`.
+    pub fn of(traj: &Trajectory, measured: &[Vector6<f64>]) -> Result<MeasuredTorque> {
+        let n = traj.len();
+        if measured.len() != n || traj.tau.len() != n || n == 0 {
+            return Err(Error::invalid(
+                "measured torque",
+                format!("{} samples", measured.len()),
+                format!("needs one per sample of the trajectory ({n}) and its torques"),
+            ));
+        }
+        let mut m = MeasuredTorque {
+            peak_measured: [0.0; NJ],
+            rms_residual: [0.0; NJ],
+            mean_residual: [0.0; NJ],
+            max_residual: [(0.0, traj.t[0]); NJ],
+        };
+        for ((meas, tau), &t) in measured.iter().zip(&traj.tau).zip(&traj.t) {
+            for i in 0..NJ {
+                let r = meas[i] - tau[i];
+                m.peak_measured[i] = m.peak_measured[i].max(meas[i].abs());
+                m.rms_residual[i] += r * r / n as f64;
+                m.mean_residual[i] += r / n as f64;
+                if r.abs() > m.max_residual[i].0 {
+                    m.max_residual[i] = (r.abs(), t);
+                }
+            }
+        }
+        m.rms_residual = m.rms_residual.map(f64::sqrt);
+        Ok(m)
+    }
 }
 
 /// How the cell runs: the cycle repeats back to back for so many hours a day, days a year.
@@ -352,6 +401,7 @@ impl Summary {
             ik_iterations: traj.ik_iterations.iter().max().copied(),
             motors: None,
             reducers: None,
+            measured: None,
         }
     }
 
@@ -394,6 +444,12 @@ impl Summary {
     pub fn with_motors(mut self, motors: Motors) -> Summary {
         self.motors = Some(motors);
         self
+    }
+
+    /// This summary with the measured torques of a recorded motion ([`MeasuredTorque::of`]).
+    pub fn with_measured(mut self, traj: &Trajectory, measured: &[Vector6<f64>]) -> Result<Summary> {
+        self.measured = Some(MeasuredTorque::of(traj, measured)?);
+        Ok(self)
     }
 
     /// The same summary with the reducers' lives judged against `service` and `life_target_h`
@@ -444,6 +500,25 @@ impl fmt::Display for Summary {
         }
         if let Some(r) = &self.reducers {
             write!(f, "{r}")?;
+        }
+        if let Some(m) = &self.measured {
+            writeln!(
+                f,
+                "joint  peak |tau_measured|  residual RMS   mean   max |residual|      at   (measured − computed)"
+            )?;
+            writeln!(f, "               (N·m)           (N·m)      (N·m)      (N·m)         (s)")?;
+            for i in 0..NJ {
+                writeln!(
+                    f,
+                    "  {}  {:14.4} {:15.4} {:10.4} {:12.4} {:11.2}",
+                    i + 1,
+                    m.peak_measured[i],
+                    m.rms_residual[i],
+                    m.mean_residual[i],
+                    m.max_residual[i].0,
+                    m.max_residual[i].1
+                )?;
+            }
         }
         Ok(())
     }

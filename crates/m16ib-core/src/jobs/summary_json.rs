@@ -57,6 +57,9 @@
 //!       … ],
 //!     "exceeded": [ { "joint": …, "quantity": …, "value": …, "limit": …, "unit": … }, … ],
 //!     "below_target": [ { "joint": …, "life_h": … }, … ] },   lives below life_target_h (not limits: within_limits ignores them)
+//!   "measured_torque": null | {             a recorded motion's measured torques (a ROS 2 JointState's effort)
+//!     "joints": [ { "joint": 1, "peak_measured_nm": …, "rms_residual_nm": …, "mean_residual_nm": …,
+//!                   "max_abs_residual_nm": …, "max_abs_residual_t_s": … }, … ] },   residual = measured − computed
 //!   "warnings": [ "link 'link_2': inertia violates I_xx + I_yy ≥ I_zz: …", … ]
 //!                                           every body whose inertia no real body has (Robot::inertia_violations)
 //! }
@@ -66,7 +69,8 @@ use serde_json::{json, Value};
 
 use crate::dynamics::reducer::ReducerCheck;
 use crate::jobs::limits::{MotorQuantity, Quantity};
-use crate::jobs::summary::{Motors, Reducers, Summary};
+use crate::jobs::summary::{MeasuredTorque, Motors, Reducers, Summary};
+use crate::math::consts::NJ;
 use crate::math::error::{Error, Result};
 use crate::model::robot::Robot;
 
@@ -146,6 +150,22 @@ fn reducer_check_json(c: &ReducerCheck) -> Value {
         "unit": unit,
         "use_percent": opt(Some(100.0 * c.utilisation())),
     })
+}
+
+fn measured_json(m: &MeasuredTorque) -> Result<Value> {
+    let joints: Vec<Value> = (0..NJ)
+        .map(|i| {
+            Ok(json!({
+                "joint": i + 1,
+                "peak_measured_nm": num(m.peak_measured[i], "measured torque")?,
+                "rms_residual_nm": num(m.rms_residual[i], "residual")?,
+                "mean_residual_nm": num(m.mean_residual[i], "residual")?,
+                "max_abs_residual_nm": num(m.max_residual[i].0, "residual")?,
+                "max_abs_residual_t_s": num(m.max_residual[i].1, "residual")?,
+            }))
+        })
+        .collect::<Result<_>>()?;
+    Ok(json!({ "joints": joints }))
 }
 
 fn reducers_json(r: &Reducers) -> Result<Value> {
@@ -237,6 +257,7 @@ pub fn to_json_string(summary: &Summary, robot: &Robot, command: &str) -> Result
         "exceeded": exceeded,
         "motors": summary.motors.as_ref().map(motors_json).transpose()?,
         "reducers": summary.reducers.as_ref().map(reducers_json).transpose()?,
+        "measured_torque": summary.measured.as_ref().map(measured_json).transpose()?,
         "warnings": robot.inertia_violations().iter().map(ToString::to_string).collect::<Vec<_>>(),
     });
     let mut text = serde_json::to_string_pretty(&doc)
