@@ -34,9 +34,12 @@ setup() {
     # LocalCluster of two worker processes (the `dask` extra, ~15 MB of pure-Python
     # wheels); pandas: Sweep.to_pandas()'s test (optional for users); ruff: the lint
     # of every Python file (ruff.toml); mypy: its stubtest checks the type stubs
-    # (_m16ib.pyi) against the built extension.
+    # (_m16ib.pyi) against the built extension; rosbags (the pure-Python rosbag2 library) and
+    # mcap-ros2-support (the MCAP project's ROS 2 decoder): the ROS 2 bags' round trips
+    # (tests/python/test_ros2.py).
     "$PY" -m pip install --quiet "maturin>=1.9,<2" numpy pytest "toppra==0.6.10" \
-        "dask[distributed]==2026.11.0" "pandas==3.1.2" "ruff==0.17.8" "mypy==2.5.0"
+        "dask[distributed]==2026.11.0" "pandas==3.1.2" "ruff==0.17.8" "mypy==2.5.0" \
+        "rosbags==0.11.9" "mcap-ros2-support==0.6.0"
     # Optional reference: M16IB_PINOCCHIO=1 also installs Pinocchio (the `pin` wheel, ~500 MB
     # with its dependencies) for the tests that compare against it; they skip without it.
     if [ "${M16IB_PINOCCHIO:-0}" = 1 ]; then

@@ -73,14 +73,16 @@ def releases_the_gil(make, n, attempts=3):
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
-def run_cli(*args):
+def run_cli(*args, check=True):
     """Runs the `m16ib` binary and returns the finished process: $M16IB_CLI, else the one
-    the test build made (target/ci/m16ib, built by ./test.sh and scripts/test-python.sh)."""
+    the test build made (target/ci/m16ib, built by ./test.sh and scripts/test-python.sh).
+    With check (the default) the run must succeed."""
     cli = pathlib.Path(os.environ.get("M16IB_CLI") or REPO / "target" / "ci" / "m16ib")
     if not cli.is_file():
         pytest.skip(f"no m16ib binary at {cli}: run scripts/test-python.sh, or set M16IB_CLI")
     run = subprocess.run([str(cli)] + [str(a) for a in args], cwd=REPO, capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
+    if check:
+        assert run.returncode == 0, run.stderr
     return run
 
 

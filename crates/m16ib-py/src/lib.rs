@@ -23,6 +23,7 @@ mod options;
 mod payload;
 mod retime;
 mod robot;
+mod ros2;
 mod sweep;
 mod trajectory;
 
@@ -80,6 +81,7 @@ fn m16ib_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(identify::identify_payload, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory::lift, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory::read_trj, m)?)?;
+    m.add_function(wrap_pyfunction!(ros2::read_bag, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory::dynamics, m)?)?;
     m.add_function(wrap_pyfunction!(retime::retime, m)?)?;

@@ -81,6 +81,9 @@ pub struct PyTrajectory {
     /// (N, 6) motor speeds ω_m = N·q̇ (rad/s) with drives, or None.
     #[pyo3(get)]
     speed_motor: Option<Py<PyArray2<f64>>>,
+    /// (N, 6) measured joint torques (N·m; a ROS 2 bag's recorded effort, `read_bag`), or None.
+    #[pyo3(get)]
+    pub(crate) tau_measured: Option<Py<PyArray2<f64>>>,
     /// The drives of the motor columns, if any.
     drives: Option<Drives>,
 }
@@ -94,7 +97,7 @@ pub(crate) fn frozen_rows<'py>(py: Python<'py>, rows: &[Vector6<f64>]) -> PyResu
 }
 
 impl PyTrajectory {
-    fn new(py: Python<'_>, robot: Option<Robot>, traj: Trajectory) -> PyResult<Self> {
+    pub(crate) fn new(py: Python<'_>, robot: Option<Robot>, traj: Trajectory) -> PyResult<Self> {
         let n = traj.len();
         let t = PyArray1::from_slice(py, &traj.t);
         t.readwrite().make_nonwriteable();
@@ -120,6 +123,7 @@ impl PyTrajectory {
             err: None,
             tau_motor: rows(&traj.tau_motor)?,
             speed_motor: rows(&traj.speed_motor)?,
+            tau_measured: None,
             drives: None,
             traj,
             robot,

@@ -232,7 +232,8 @@ pub fn parse_bag(bytes: &[u8], joints: &[String; NJ], spec: &BagSpec<'_>) -> Res
     if bytes.len() < 8 || &bytes[..8] != b"\x89MCAP0\r\n" {
         return Err(invalid("the file", "is not an MCAP file (a rosbag2 bag in MCAP storage, ROS 2 Iron's default)"));
     }
-    let stream = mcap::MessageStream::new(bytes)
+    // Every chunk's CRC checked (a chunk damaged in its messages is an error, not other numbers).
+    let stream = mcap::MessageStream::new_with_options(bytes, mcap::read::Options::ValidateChunkCrcs.into())
         .map_err(|e| invalid("the file", format!("is not a readable MCAP file: {e}")))?;
     let mut topics: Vec<Topic<'static>> = Vec::new();
     for (k, m) in stream.enumerate() {

@@ -30,6 +30,7 @@ __all__ = [
     "Excitation",
     "lift",
     "read_trj",
+    "read_bag",
     "simulate",
     "dynamics",
     "identify_payload",
@@ -407,6 +408,9 @@ class Trajectory:
     @property
     def drives(self) -> Drives | None:
         """The drives of tau_motor and speed_motor, or None."""
+    @property
+    def tau_measured(self) -> _F64Array | None:
+        """(N, 6) measured joint torques (N·m) of a ROS 2 bag's JointState effort (read_bag); None otherwise."""
     def __len__(self) -> int: ...
     def to_trj_string(self) -> str:
         """The report's .trj text."""
@@ -418,6 +422,9 @@ class Trajectory:
         """Writes lift.csv atomically (the CLI's bytes). Raises OSError; ValueError without rates."""
     def write_mcap(self, path: _PathLike) -> None:
         """Writes the Foxglove MCAP log atomically (the CLI's bytes). Raises OSError; ValueError without rates."""
+    def write_ros2(self, path: _PathLike) -> None:
+        """Writes a ROS 2 bag (rosbag2 MCAP: /joint_trajectory, /joint_states, /robot_description) atomically, the CLI's
+        STEM.ros2.mcap. Raises OSError; ValueError without rates or torques."""
     def write_plots(self, dir: _PathLike) -> list[str]:
         """Writes the report's figures as PNG files into dir; returns their paths."""
     def summary(
@@ -432,6 +439,16 @@ class Trajectory:
         """The summary with the keys of the CLI's STEM.summary.json (SI units; None: no limit)."""
     def within_limits(self) -> bool:
         """True when no joint or motor limit is exceeded."""
+
+def read_bag(
+    path: _PathLike,
+    topic: str | None = None,
+    robot: Robot | None = None,
+    index: int | None = None,
+    resample: float | None = None,
+) -> Trajectory:
+    """The joint motion of a ROS 2 bag (rosbag2 MCAP: JointTrajectory, DisplayTrajectory or JointState), joints
+    matched to robot's by name; a stream's effort as tau_measured. ValueError names the topic, message and field."""
 
 def read_trj(path: _PathLike) -> Trajectory:
     """Reads a .trj file strictly: t (N,) s and q (N, 6) rad. ValueError (FILE:LINE) if malformed, OSError if unreadable."""
