@@ -231,3 +231,37 @@ fn the_unmutated_seeds_are_read() {
     // The mutations do change the text.
     assert_ne!(mutate(&s.trj, &[Edit::Insert(5, 0)]), s.trj);
 }
+
+/// The ROS 2 bag reader fed a mutated bag of the short lift (bytes flipped, cut, doubled):
+/// a clean error, or a motion whose every number is finite.
+#[test]
+fn a_mutated_ros2_bag_is_refused_or_read_finite() {
+    use m16ib_ros2::{parse_bag, to_ros2_mcap, BagSpec};
+    let s = seeds();
+    let traj = csv::parse_csv(&s.csv).unwrap();
+    let traj = dynamics(&s.robot, &traj, SampleRates::Given).unwrap();
+    let joints = s.robot.names().joints.clone();
+    let bag = to_ros2_mcap(&traj, &joints, &s.urdf, "seed.ros2.mcap").unwrap();
+    let spec = BagSpec { topic: Some("/joint_states"), index: None };
+    assert_eq!(parse_bag(&bag, &joints, &spec).unwrap().traj.q, traj.q);
+    let mut runner = proptest::test_runner::TestRunner::new(config());
+    let edits = (prop::collection::vec((any::<usize>(), any::<u8>()), 1..8), any::<usize>());
+    runner
+        .run(&edits, |(flips, cut)| {
+            let mut b = bag.clone();
+            for (at, x) in flips {
+                let i = at % b.len();
+                b[i] ^= x | 1;
+            }
+            b.truncate(bag.len() - cut % (bag.len() / 4));
+            for topic in [Some("/joint_states"), Some("/joint_trajectory"), None] {
+                if let Ok(m) = parse_bag(&b, &joints, &BagSpec { topic, index: None }) {
+                    prop_assert!(m.traj.t.iter().all(|t| t.is_finite()));
+                    prop_assert!(all_finite(&m.traj.q) && all_finite(&m.traj.qd) && all_finite(&m.effort));
+                    dynamics_is_clean(&s.robot, &m.traj, SampleRates::Central);
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+}

@@ -236,14 +236,13 @@ def test_bad_bags_are_refused_by_topic_message_and_field(tmp_path, ts, plan):
         return write_bag(tmp_path / f"bag{len(list(tmp_path.iterdir()))}", ts, [("/joint_states", "sensor_msgs/msg/JointState", msgs)])
 
     cases = [
-        (stream(JOINTS, [[0.0] * 6, [0.1] * 5 + [0.2]]), "message 1.*`position` has 6|`position`"),
         (stream(JOINTS, [[0.0] * 6, [0.1] * 5]), r"topic /joint_states, message 1: `position` has 5 values for 6 joint names"),
         (stream(JOINTS, [[0.0] * 6, [0.1] * 6, [0.2] * 6], stamps=[0.0, 0.1, 0.1]), r"message 2: `header.stamp` .* does not increase"),
         (stream(JOINTS, [[0.0] * 6, [0.1, np.nan, 0, 0, 0, 0]]), r"message 1: `position\[1\]` \(joint 2\) is NaN"),
         (stream(JOINTS[:5] + ["wrist"], [[0.0] * 6, [0.1] * 6]), r"message 0: `name` lacks the robot's joint `joint_6`"),
         (stream([f"j{k}" for k in range(10**6)], [[0.0] * 10**6, [0.0] * 10**6]), r"message 0: `name` has 1000000 joint names"),
     ]
-    for bag, pattern in cases[1:]:
+    for bag, pattern in cases:
         with pytest.raises(ValueError, match=pattern):
             m16ib.read_bag(bag)
     # Not MCAP; truncated; a damaged chunk (its CRC); a topic of another type; two candidates.
@@ -276,7 +275,7 @@ def test_bad_bags_are_refused_by_topic_message_and_field(tmp_path, ts, plan):
     with pytest.raises(ValueError, match="schema encoded as `ros2idl`"):
         m16ib.read_bag(idl)
     # The CLI: exit 2, nothing written.
-    for bag, _ in cases[1:3]:
+    for bag, _ in cases[:2]:
         out = tmp_path / "never"
         run = run_cli("dynamics", "--bag", bag, "--out", out, check=False)
         assert run.returncode == 2 and "topic /joint_states, message" in run.stderr, run.stderr

@@ -39,6 +39,12 @@ pub fn read_input(
     read: impl Fn(&Path) -> Result<Trajectory>,
 ) -> Result<Input> {
     let Some(path) = bag.bag.as_deref() else {
+        // (clap's `requires` does not hold across the flattened group: checked here.)
+        let given =
+            [("topic", bag.topic.is_some()), ("index", bag.index.is_some()), ("resample", bag.resample.is_some())];
+        if let Some((name, _)) = given.iter().find(|(_, g)| *g) {
+            return Err(Error::invalid(name, "(given)", "is a --bag option: give the bag with --bag FILE.mcap"));
+        }
         let path =
             file.ok_or_else(|| Error::invalid(flag, "(none)", "give the input file, or a ROS 2 bag with --bag"))?;
         let traj = read(path)?;

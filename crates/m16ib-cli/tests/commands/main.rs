@@ -16,6 +16,7 @@ mod ik;
 mod live;
 mod retime;
 mod robots;
+mod ros2;
 mod simulate;
 mod sweep;
 mod urdf;
