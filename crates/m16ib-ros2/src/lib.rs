@@ -6,7 +6,7 @@
 //! |---|---|
 //! | [`messages`] | the ROS 2 message types, their `ros2msg` schemas, the schema check |
 //! | [`read`] | a bag's motion: topic choice, joint matching by name, strict checks |
-//! | [`write`] | a trajectory as a rosbag2 MCAP file |
+//! | [`write`](mod@write) | a trajectory as a rosbag2 MCAP file |
 
 pub mod messages;
 pub mod read;
