@@ -60,6 +60,13 @@ pub fn read_input(
     };
     let spec = BagSpec { topic: bag.topic.as_deref(), index: bag.index };
     let m = read_bag(path, &robot.names().joints, &spec)?;
+    if let (Some(i), None) = (bag.index, m.plan) {
+        return Err(Error::invalid(
+            "index",
+            i,
+            format!("picks a plan on a trajectory topic; {} is a stream of joint states", m.topic),
+        ));
+    }
     if !m.ignored_joints.is_empty() {
         eprintln!(
             "warning: --bag {}: joints the robot '{}' lacks are ignored: {}",
