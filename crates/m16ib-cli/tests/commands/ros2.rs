@@ -98,6 +98,12 @@ fn a_bag_m16ib_wrote_gives_every_command_the_same_motion() {
         s(&sim),
     ]));
     assert!(sim.join("lift.ros2.sim.csv").is_file());
+    // --index picks a plan: a stream of joint states has none.
+    let never = dir.join("never");
+    let o = m16ib(&["dynamics", "--bag", s(&bag), "--topic", "/joint_states", "--index", "0", "--out", s(&never)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("stream of joint states"));
+    assert!(!never.exists());
 }
 
 #[test]
