@@ -64,11 +64,12 @@ fn nesting_at_the_bound_is_safe_in_a_small_thread_stack() {
 fn an_endless_or_huge_urdf_file_is_refused_at_the_bound() {
     let zero = std::path::Path::new("/dev/zero");
     if zero.exists() {
+        // A device is refused before it is opened (a FIFO would block the open forever).
         match Robot::from_urdf_file(zero, None, None, Payload::point(0.0).unwrap()) {
-            Err(e @ Error::Urdf { .. }) => {
-                assert!(e.to_string().contains("/dev/zero") && e.to_string().contains("4 MiB"), "{e}")
+            Err(e) => {
+                assert!(e.to_string().contains("/dev/zero") && e.to_string().contains("not a regular file"), "{e}")
             }
-            other => panic!("{:?}", other.err()),
+            Ok(_) => panic!("/dev/zero read as a URDF"),
         }
     } else {
         eprintln!("skipped the /dev/zero case: no /dev/zero here");

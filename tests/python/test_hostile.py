@@ -24,8 +24,8 @@ def test_a_deeply_nested_urdf_raises_instead_of_crashing(tmp_path):
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero here")
-def test_an_endless_urdf_raises_at_the_bound():
-    with pytest.raises(ValueError, match="4 MiB"):
+def test_an_endless_urdf_device_is_refused_before_it_is_read():
+    with pytest.raises(OSError, match="not a regular file"):
         m16ib.Robot.from_urdf("/dev/zero")
 
 

@@ -48,6 +48,7 @@ pub fn read_input(
         let path =
             file.ok_or_else(|| Error::invalid(flag, "(none)", "give the input file, or a ROS 2 bag with --bag"))?;
         let traj = read(path)?;
+        outputs::protect_input(path);
         let uniform = true;
         return Ok(Input {
             traj,
@@ -60,6 +61,12 @@ pub fn read_input(
     };
     let spec = BagSpec { topic: bag.topic.as_deref(), index: bag.index };
     let m = read_bag(path, &robot.names().joints, &spec)?;
+    outputs::protect_input(path);
+    if path.is_dir() {
+        for entry in std::fs::read_dir(path).into_iter().flatten().flatten() {
+            outputs::protect_input(&entry.path());
+        }
+    }
     if let (Some(i), None) = (bag.index, m.plan) {
         return Err(Error::invalid(
             "index",
@@ -72,7 +79,7 @@ pub fn read_input(
             "warning: --bag {}: joints the robot '{}' lacks are ignored: {}",
             path.display(),
             robot.names().robot,
-            m.ignored_joints.join(", ")
+            m16ib_ros2::read::short_list(&m.ignored_joints)
         );
     }
     let what = match (m.kind, m.plan) {

@@ -125,6 +125,35 @@ impl<'a> Run<'a> {
     }
 }
 
+/// The inputs this run read (canonical paths): no output may replace one.
+static INPUTS: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Records `path` as an input of this run, which no output may replace ([`refuse_inputs`]).
+pub fn protect_input(path: &Path) {
+    if let (Ok(c), Ok(mut inputs)) = (path.canonicalize(), INPUTS.lock()) {
+        inputs.push(c);
+    }
+}
+
+/// Refuses, before anything is written, an output `dir/name` that is one of the run's inputs
+/// (`dynamics --trj out/lift.csv --out out`, `dynamics --bag out/lift.ros2.mcap --out out`).
+fn refuse_inputs<'n>(dir: &Path, names: impl IntoIterator<Item = &'n str>) -> Result<()> {
+    let Ok(inputs) = INPUTS.lock() else { return Ok(()) };
+    for name in names {
+        let target = dir.join(name);
+        if let Ok(c) = target.canonicalize() {
+            if inputs.contains(&c) {
+                return Err(Error::invalid(
+                    "out",
+                    dir.display(),
+                    format!("writing {} there would overwrite the input; choose another --out", target.display()),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Writes `files` (name, bytes) and the visual outputs of `run` named after
 /// `stem` into `dir`; the figures are named `plots/<file>` for a plain run and
 /// `plots/<stem>_<file>` beside a plan.
@@ -136,6 +165,8 @@ pub fn write_run<'a>(
     visuals: &VisualArgs,
 ) -> Result<Written<'a>> {
     let (robot, traj) = (run.robot, run.traj);
+    let log_names = [format!("{stem}.mcap"), format!("{stem}.layout.json"), format!("{stem}.ros2.mcap")];
+    refuse_inputs(dir, files.iter().map(|(n, _)| n.as_str()).chain(log_names.iter().map(String::as_str)))?;
     let live = match visuals.live {
         Some(address) => Some(start_live(address, visuals.speed, run)?),
         None => None,
@@ -234,6 +265,7 @@ fn serve(live: Live, _visuals: &VisualArgs) -> Result<()> {
 /// Writes `files` (name, bytes) into `dir` and `plots` into `dir/plots/` as one staged set
 /// (all or nothing; the folders this run created are removed again on failure).
 pub fn write_files(dir: &Path, files: &[(String, Vec<u8>)], plots: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>> {
+    refuse_inputs(dir, files.iter().map(|(n, _)| n.as_str()))?;
     let out = OutDir::create(dir)?;
     let plot_dir = if plots.is_empty() {
         None

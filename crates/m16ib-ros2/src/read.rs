@@ -13,9 +13,9 @@
 //!   has them.
 //! - `DisplayTrajectory`: the `index`-th `RobotTrajectory` over the topic's messages, in
 //!   order (default the last), its `joint_trajectory` as above.
-//! - `JointState`: every message is a sample at its header stamp (the log time when the
-//!   stamp is zero), `position`, and `effort` when every message has it (the measured
-//!   torque). A recorded `velocity` is checked but not used: the rates come from the
+//! - `JointState`: every message is a sample at its header stamp (at its log time when
+//!   every stamp is zero: an unstamped stream), `position`, and `effort` (the measured
+//!   torque) when the messages carry it (all of them, or none). A recorded `velocity` is checked but not used: the rates come from the
 //!   positions, as from any sampled motion.
 //!
 //! Times start at 0 at the first sample and must increase. Joints the robot lacks are
@@ -26,7 +26,7 @@ use std::borrow::Cow;
 use std::path::Path;
 
 use byteorder::{BigEndian, LittleEndian};
-use m16ib_core::math::consts::{MAX_ANGLE, MAX_POINTS, MAX_SPEED, NJ};
+use m16ib_core::math::consts::{MAX_ANGLE, MAX_DURATION, MAX_POINTS, MAX_SPEED, NJ};
 use m16ib_core::{Error, Result, Trajectory};
 use nalgebra::Vector6;
 use serde::de::DeserializeOwned;
@@ -191,6 +191,7 @@ fn invalid(what: impl ToString, reason: impl Into<String>) -> Error {
 /// The motion of the file at `path` (a rosbag2 `.mcap` file, or a bag folder holding one).
 pub fn read_bag(path: &Path, joints: &[String; NJ], spec: &BagSpec<'_>) -> Result<BagMotion> {
     let file = if path.is_dir() { bag_file_in(path)? } else { path.to_path_buf() };
+    m16ib_core::io::input::refuse_special(&file)?;
     let bytes = std::fs::metadata(&file)
         .map_err(|source| Error::Io { action: "read", path: file.clone(), source })
         .and_then(|m| {
@@ -237,9 +238,19 @@ pub fn parse_bag(bytes: &[u8], joints: &[String; NJ], spec: &BagSpec<'_>) -> Res
         .map_err(|e| invalid("the file", format!("is not a readable MCAP file: {e}")))?;
     let mut topics: Vec<Topic<'static>> = Vec::new();
     for (k, m) in stream.enumerate() {
-        let m = m.map_err(|e| invalid("the file", format!("is damaged after {k} messages: {e}")))?;
+        let m = m.map_err(|e| match e {
+            mcap::McapError::UnsupportedCompression(c) => invalid(
+                "the file",
+                format!(
+                    "has chunks compressed with `{c}`, which m16ib does not read (zstd and uncompressed chunks \
+                     are read): recompress it, e.g. `mcap compress --compression zstd`"
+                ),
+            ),
+            e => invalid("the file", format!("is damaged after {k} messages: {e}")),
+        })?;
         let ch = &m.channel;
-        let at = match topics.iter().position(|t| t.name == ch.topic) {
+        let type_of = ch.schema.as_ref().map_or("", |s| s.name.as_str());
+        let at = match topics.iter().position(|t| t.name == ch.topic && t.type_name == type_of) {
             Some(i) => i,
             None => {
                 let (type_name, schema_encoding, schema) = match &ch.schema {
@@ -315,7 +326,13 @@ pub fn parse_bag(bytes: &[u8], joints: &[String; NJ], spec: &BagSpec<'_>) -> Res
                 }
             }
             let count = plans.len();
-            let index = spec.index.unwrap_or(count.saturating_sub(1));
+            if count == 0 {
+                return Err(invalid(
+                    format!("topic {}", topic.name),
+                    "holds no plan (its messages' `trajectory` arrays are empty)",
+                ));
+            }
+            let index = spec.index.unwrap_or(count - 1);
             if index >= count {
                 return Err(invalid(
                     format!("topic {}", topic.name),
@@ -399,6 +416,15 @@ fn decode<T: DeserializeOwned>(data: &[u8]) -> std::result::Result<T, String> {
     result.map(|(m, _)| m).map_err(|e| format!("cannot be decoded as its type: {e}"))
 }
 
+/// The first ten names, and how many more.
+pub fn short_list(names: &[String]) -> String {
+    let mut s = names.iter().take(10).cloned().collect::<Vec<_>>().join(", ");
+    if names.len() > 10 {
+        s += &format!(" and {} more", names.len() - 10);
+    }
+    s
+}
+
 /// Where each robot joint is in a message's names, and the names the robot lacks.
 fn match_names(names: &[String], joints: &[String; NJ], at: &str, field: &str) -> Result<([usize; NJ], Vec<String>)> {
     if names.len() > MAX_NAMES {
@@ -412,7 +438,14 @@ fn match_names(names: &[String], joints: &[String; NJ], at: &str, field: &str) -
             [] => {
                 return Err(invalid(
                     at,
-                    format!("`{field}` lacks the robot's joint `{j}` (it has {})", names.join(", ")),
+                    format!(
+                        "`{field}` lacks the robot's joint `{j}` ({})",
+                        if names.is_empty() {
+                            "it names no joint".to_string()
+                        } else {
+                            format!("it has {}", short_list(names))
+                        }
+                    ),
                 ))
             }
             _ => return Err(invalid(at, format!("`{field}` names `{j}` {} times", found.len()))),
@@ -466,6 +499,13 @@ fn times_checked(t_ns: &[i64], at: impl Fn(usize) -> String, field: &str) -> Res
         }
     }
     let t0 = t_ns.first().copied().unwrap_or(0);
+    let span = (t_ns.last().copied().unwrap_or(0) - t0) as f64 * 1e-9;
+    if span > MAX_DURATION {
+        return Err(invalid(
+            at(t_ns.len() - 1),
+            format!("`{field}`: the samples span {span:e} s; at most {MAX_DURATION:e} s are read"),
+        ));
+    }
     Ok(t_ns.iter().map(|&t| (t - t0) as f64 * 1e-9).collect())
 }
 
@@ -520,7 +560,7 @@ fn from_states(topic: &str, states: &[(u64, JointState)], joints: &[String; NJ])
     }
     let (mut q, mut effort, mut t_ns) = (Vec::new(), Vec::new(), Vec::new());
     let mut ignored_joints: Vec<String> = Vec::new();
-    for (k, (log, s)) in states.iter().enumerate() {
+    for (k, (_, s)) in states.iter().enumerate() {
         let at = format!("topic {topic}, message {k}");
         let (index, ignored) = match_names(&s.name, joints, &at, "name")?;
         for n in ignored {
@@ -538,10 +578,24 @@ fn from_states(topic: &str, states: &[(u64, JointState)], joints: &[String; NJ])
         if s.header.stamp.nanosec >= 1_000_000_000 {
             return Err(invalid(at, format!("`header.stamp.nanosec` is {}", s.header.stamp.nanosec)));
         }
-        let stamp = s.header.stamp.nanos();
-        t_ns.push(if stamp == 0 { i64::try_from(*log).unwrap_or(i64::MAX) } else { stamp });
+        t_ns.push(s.header.stamp.nanos());
     }
-    let t = times_checked(&t_ns, |k| format!("topic {topic}, message {k}"), "header.stamp")?;
+    // Unstamped streams (every stamp zero) are timed by their log times.
+    let field = if t_ns.iter().all(|&t| t == 0) {
+        t_ns = states.iter().map(|(log, _)| i64::try_from(*log).unwrap_or(i64::MAX)).collect();
+        "log time (every header stamp is zero)"
+    } else {
+        "header.stamp"
+    };
+    if let (Some(with), Some(without)) =
+        (effort.iter().position(Option::is_some), effort.iter().position(Option::is_none))
+    {
+        return Err(invalid(
+            format!("topic {topic}, message {without}"),
+            format!("`effort` is empty while message {with} carries it: a measured torque needs it in every message"),
+        ));
+    }
+    let t = times_checked(&t_ns, |k| format!("topic {topic}, message {k}"), field)?;
     Ok(BagMotion {
         traj: trajectory(t, q, Vec::new(), Vec::new()),
         effort: all_or_none(effort),

@@ -1,14 +1,13 @@
 //! `m16ib dynamics`: the joint torques of a trajectory file and its limits verdict.
 
 use clap::Args;
-use std::path::Path;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use m16ib_core::jobs::dynamics::{dynamics, read_trajectory, SampleRates};
 use m16ib_core::math::choice::Choice;
-use m16ib_core::{io::csv, Error, Result};
+use m16ib_core::{io::csv, Result};
 
 use crate::args::{choice, BagArgs, DrivesArgs, LimitsArgs, RobotArgs, VisualArgs};
 use crate::motion_input::read_input;
@@ -50,7 +49,6 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let input = read_input(a.trj.as_deref(), "trj", &a.bag, &robot, read_trajectory)?;
     let stem = input.stem.clone();
     let target_name = PathBuf::from(format!("{stem}.csv"));
-    refuse_overwriting_input(&input.path, &a.out.join(&target_name))?;
     let given = input.traj.qd.len() == input.traj.len() && input.traj.qdd.len() == input.traj.len();
     let rates = a.rates.unwrap_or(if a.bag.bag.is_some() && given { SampleRates::Given } else { SampleRates::Central });
     let traj = dynamics(&robot, &input.traj, rates)?;
@@ -89,19 +87,4 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let code = verdict::report(&a.limits, &limits, &summary);
     outputs::say_written(written, &a.visuals, started, computed, "computing")?;
     Ok(code)
-}
-
-/// Refuses an output that would replace the input file (`dynamics --trj out/lift.csv` into `out`).
-fn refuse_overwriting_input(input: &Path, target: &Path) -> Result<()> {
-    let (Ok(i), Ok(t)) = (input.canonicalize(), target.canonicalize()) else {
-        return Ok(()); // the target does not exist yet (or the input is missing: reading reports it)
-    };
-    if i == t {
-        return Err(Error::invalid(
-            "out",
-            target.parent().map(|p| p.display().to_string()).unwrap_or_default(),
-            format!("writing {} there would overwrite the input; choose another --out", t.display()),
-        ));
-    }
-    Ok(())
 }

@@ -140,6 +140,12 @@ pub fn run(a: &ExciteArgs) -> Result<ExitCode> {
         e.random_condition_numbers.first().copied().unwrap_or(f64::NAN),
         e.random_condition_numbers.len()
     );
+    if e.condition_number > 1e3 {
+        say!(
+            "  warning: a condition number above 1e3 identifies the inertia poorly: a shorter --period, more --joints \
+             or wider limits excite better"
+        );
+    }
     say_raw!("{summary}");
     let code = verdict::report(&a.limits, &limits, &summary);
     outputs::say_written(written, &a.visuals, started, computed, "optimising")?;

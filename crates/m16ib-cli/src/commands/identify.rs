@@ -10,6 +10,7 @@ use std::time::Instant;
 use m16ib_core::jobs::dynamics::{dynamics, read_trajectory, SampleRates};
 use m16ib_core::jobs::identify::{identify_payload, to_json_string, IdentifySpec};
 use m16ib_core::math::choice::Choice;
+use m16ib_core::timing::differentiate::rates_on_stencils;
 use m16ib_core::{Error, Result};
 
 use crate::args::{choice, finite_f64, BagArgs, ChainArgs, RobotArgs};
@@ -31,7 +32,8 @@ pub struct IdentifyArgs {
     #[command(flatten)]
     pub chain: ChainArgs,
     /// Joint rates and accelerations: the log's own qd and qdd columns (`file`), or derived
-    /// from its angles (`central`: second-order differences, which amplify noise in q)
+    /// from its angles (`central`: fourth-order central differences here, on its own times,
+    /// which amplify noise in q)
     /// [default: `file` when the log has qd and qdd, else `central`].
     #[arg(long, value_parser = choice::<SampleRates>())]
     pub rates: Option<SampleRates>,
@@ -83,10 +85,15 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
         eprintln!(
             "warning: the joint rates and accelerations are derived from the logged angles ({} differences): \
              noise in q is amplified by 1/dt and 1/dt²; log qd and qdd, or filter q, when the estimate scatters",
-            rates.name()
+            if rates == SampleRates::Central { "fourth-order central" } else { rates.name() }
         );
     }
-    let rated = dynamics(&robot, &log, rates)?;
+    // Derived rates by fourth-order stencils: the second-order ones' O(h²) error biases the inertia.
+    if rates == SampleRates::Central {
+        let (qd, qdd) = rates_on_stencils(&log.q, &log.t, 5, 6)?;
+        (log.qd, log.qdd) = (qd, qdd);
+    }
+    let rated = dynamics(&robot, &log, if rates == SampleRates::Central { SampleRates::Given } else { rates })?;
     let spec = IdentifySpec { friction: a.friction, known_mass: a.known_mass };
     let e = identify_payload(&robot, &rated.q, &rated.qd, &rated.qdd, &log.tau, &spec)?;
     let json = to_json_string(&e, &robot)?;
@@ -157,12 +164,16 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
     } else {
         say!("no real body has these parameters: {}", e.violations.join("; "));
         if !a.keep_unphysical {
+            let known = if a.known_mass.is_some() { "a --known-mass that is not the payload's, " } else { "" };
             return Err(Error::invalid(
-                "log",
+                if a.bag.bag.is_some() { "bag" } else { "log" },
                 input.path.display(),
-                "gives an estimate no real body has (above): torques of another sign convention (the motors' side, \
-                 or negated), a robot model that is not the arm's, or a motion that excites the payload too \
-                 little; nothing is written (--keep-unphysical writes it, with \"physical\": false)",
+                format!(
+                    "gives an estimate no real body has (above), by more than three standard deviations: {known}\
+                     torques of another sign convention (the motors' side, or negated), a robot model that is not \
+                     the arm's, or rates derived from noisy angles; nothing is written (--keep-unphysical writes it, \
+                     with \"physical\": false)"
+                ),
             ));
         }
     }

@@ -45,7 +45,7 @@ fn hostile_robot_files_exit_2_naming_the_file() {
     let deep = write(&dir, "deep.urdf", format!("<robot name=\"r\">{}{}</robot>", "<a>".repeat(n), "</a>".repeat(n)));
     refused(&dir, &["lift", "--robot", &deep], 2, &["deep.urdf", "nested deeper than 256"]);
     if Path::new("/dev/zero").exists() {
-        refused(&dir, &["lift", "--robot", "/dev/zero"], 2, &["/dev/zero", "4 MiB"]);
+        refused(&dir, &["lift", "--robot", "/dev/zero"], 2, &["/dev/zero", "not a regular file"]);
     } else {
         eprintln!("skipped --robot /dev/zero: no /dev/zero here");
     }
@@ -122,7 +122,7 @@ fn a_limits_file_with_a_key_twice_is_refused() {
     );
     refused(&dir, &["lift", "--limits", &limits], 1, &["limits.json:2", "`torque_nm`", "twice"]);
     if Path::new("/dev/zero").exists() {
-        refused(&dir, &["lift", "--limits", "/dev/zero"], 1, &["/dev/zero", "1 MiB"]);
+        refused(&dir, &["lift", "--limits", "/dev/zero"], 1, &["/dev/zero", "not a regular file"]);
     }
 }
 

@@ -165,10 +165,14 @@ fn excite_then_identify_gives_the_payload_back() {
     let o = m16ib(&["identify", "--log", s(&bare), "--out", s(&out)]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
-    assert!(err.contains("derived from the logged angles (central differences)"), "{err}");
+    assert!(err.contains("derived from the logged angles (fourth-order central differences)"), "{err}");
     assert!(String::from_utf8_lossy(&o.stdout).contains("central rates"));
     let j = json(&out.join("tau_t_q.payload.json"));
-    assert!((j["mass_kg"].as_f64().unwrap() - 7.0).abs() < 0.01 * 7.0, "{}", j["mass_kg"]);
+    // Fourth-order stencils: the rates' error leaves 1e-9 of the mass, 1e-7 kg·m² of the inertia.
+    assert!((j["mass_kg"].as_f64().unwrap() - 7.0).abs() < 1e-7 * 7.0, "{}", j["mass_kg"]);
+    for (k, v) in [0.08, 0.06, 0.05, 0.01, -0.005, 0.004].iter().enumerate() {
+        assert!((j["inertia_kgm2"][k].as_f64().unwrap() - v).abs() < 1e-6, "{}", j["inertia_kgm2"]);
+    }
     // --rates file on such a log names what is missing.
     let o = m16ib(&["identify", "--log", s(&bare), "--rates", "file", "--out", s(&out)]);
     assert_eq!(o.status.code(), Some(2));
@@ -192,6 +196,7 @@ fn bad_excitation_arguments_are_refused_by_name_and_nothing_is_written() {
         (&["--dt", "0"][..], "dt"),
         (&["--dt", "5"][..], "dt"),
         (&["--seed", "-1"][..], "--seed"),
+        (&["--joints", "1"][..], "cannot identify the payload"),
     ] {
         let mut argv = vec!["excite", "--no-plots", "--out", s(&out)];
         argv.extend_from_slice(args);

@@ -42,6 +42,7 @@ pub fn read_text(path: &Path) -> Result<String> {
 pub fn read_bounded(path: &Path, max_bytes: u64) -> Result<String> {
     let io = |source| Error::Io { action: "read", path: path.to_path_buf(), source };
     let too_big = || Error::FileTooLarge { path: path.to_path_buf(), limit: max_bytes };
+    refuse_special(path)?;
     let file = File::open(path).map_err(io)?;
     let len = file.metadata().map_err(io)?.len();
     if len > max_bytes {
@@ -61,6 +62,20 @@ pub fn read_bounded(path: &Path, max_bytes: u64) -> Result<String> {
             format!("not UTF-8 text (invalid byte 0x{:02x})", e.as_bytes().get(at).copied().unwrap_or(0)),
         )
         .in_file(path)
+    })
+}
+
+/// Refuses a FIFO, socket or device where a file is read (opening a FIFO would wait for a
+/// writer forever); a folder is left to the read, which names it.
+pub fn refuse_special(path: &Path) -> Result<()> {
+    let Ok(meta) = std::fs::metadata(path) else { return Ok(()) }; // the open names what is missing
+    if meta.is_file() || meta.is_dir() {
+        return Ok(());
+    }
+    Err(Error::Io {
+        action: "read",
+        path: path.to_path_buf(),
+        source: std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a FIFO, socket or device)"),
     })
 }
 

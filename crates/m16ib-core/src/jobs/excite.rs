@@ -37,6 +37,10 @@ use crate::timing::trajectory::Trajectory;
 /// The share of the limits kept free: the motion reaches 99 % of the binding one.
 pub const MARGIN: f64 = 0.01;
 
+/// The largest condition number of an excitation (identify refuses a log whose normal matrix
+/// has a null direction below 1e-12 of its largest eigenvalue: a condition number of 1e6).
+pub const MAX_CONDITION: f64 = 1e6;
+
 /// Random coefficient sets drawn for the naive motion's figures (the optimiser starts from the first).
 pub const RANDOM_DRAWS: usize = 31;
 
@@ -378,6 +382,20 @@ pub fn excite(robot: &Robot, spec: &ExciteSpec, limits: &Limits) -> Result<Excit
     let (s, binding) = scale(&fine, &c, &spec.q0, limits, &spec.joints)
         .ok_or_else(|| Error::invalid("excitation", "the optimised motion", "does not move"))?;
     let condition_number = condition(robot, &fine, &c, s, &spec.q0);
+    if condition_number.is_nan() || condition_number >= MAX_CONDITION {
+        let moving: Vec<String> = (0..NJ).filter(|&i| spec.joints[i]).map(|i| (i + 1).to_string()).collect();
+        return Err(Error::invalid(
+            "joints",
+            moving.join(","),
+            format!(
+                "cannot identify the payload within these limits: the best motion's regressor has a condition \
+                 number of {condition_number:.3e} (identify refuses logs above {MAX_CONDITION:e}); move more joints, \
+                 or widen the limit that binds (joint {} {})",
+                binding.0 + 1,
+                binding.1.name()
+            ),
+        ));
+    }
     let mut traj = Trajectory { dt: spec.period / steps as f64, t: fine.t.clone(), ..Default::default() };
     for k in 0..fine.t.len() {
         let [q, qd, qdd] = state(&fine, &c, s, &spec.q0, k);

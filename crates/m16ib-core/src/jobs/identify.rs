@@ -20,7 +20,8 @@
 //! makes YᵀWY singular: it is refused, naming the parameters of its null directions,
 //! rather than answered with numbers that mean nothing. A result that no real body
 //! has (m ≤ 0, an inertia not positive semi-definite, a triangle inequality of the
-//! principal moments broken) is reported as such, never adjusted.
+//! principal moments broken, by more than three standard deviations of the inertia and
+//! m·(1 mm)²) is reported as such, never adjusted.
 
 use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, Vector3, Vector6};
 
@@ -28,7 +29,7 @@ use crate::dynamics::motor::sign;
 use crate::dynamics::regressor::{payload_of_parameters, NP};
 use crate::math::consts::{MAX_MASS, NJ};
 use crate::math::error::{Error, Result};
-use crate::model::inertia::{physical_violations, Inertial};
+use crate::model::inertia::{physical_violations_within, Inertial};
 use crate::model::robot::Robot;
 
 /// The payload parameters' names, in π's order.
@@ -135,8 +136,8 @@ pub fn identify_payload(
         return Err(Error::invalid("log", format!("{n} samples"), "θ, θ̇, θ̈ and τ need one row each per sample"));
     }
     if let Some(m) = spec.known_mass {
-        if !(m > 0.0 && m <= MAX_MASS) {
-            return Err(Error::invalid("known-mass", m, format!("must be a mass in (0, {MAX_MASS:e}] kg")));
+        if !((1e-6..=MAX_MASS).contains(&m)) {
+            return Err(Error::invalid("known-mass", m, format!("must be a mass in [1e-6, {MAX_MASS:e}] kg")));
         }
     }
     let names = unknown_names(spec);
@@ -275,14 +276,16 @@ pub fn identify_payload(
             [x[v], x[c], cov[(v, v)].max(0.0).sqrt(), cov[(c, c)].max(0.0).sqrt()]
         })
     });
-    let violations = violations(mass, &com, &inertia);
+    let inertia_std: [f64; 6] = [sd(4), sd(5), sd(6), sd(7), sd(8), sd(9)];
+    let sigma = inertia_std.iter().copied().fold(0.0, f64::max);
+    let violations = violations(mass, &com, &inertia, if sigma.is_finite() { sigma } else { 0.0 });
     Ok(PayloadEstimate {
         mass,
         com,
         inertia,
         mass_std: if skip == 1 { 0.0 } else { sd(0) },
         com_std: Vector3::new(sd(1), sd(2), sd(3)),
-        inertia_std: [sd(4), sd(5), sd(6), sd(7), sd(8), sd(9)],
+        inertia_std,
         parameters: std::array::from_fn(|k| pi[k]),
         parameters_std: std::array::from_fn(|k| cov_pi[(k, k)].max(0.0).sqrt()),
         friction,
@@ -294,15 +297,24 @@ pub fn identify_payload(
     })
 }
 
+/// The part of the physical checks' tolerance that does not come from the noise, per kilogram
+/// of payload (m²): (1 mm)², the inertia of a point mass 1 mm from where the estimate puts
+/// it. A point mass sits on the checks' boundary, and the rates derived from sampled angles
+/// move its estimate by about 1e-8 kg·m² (fourth-order stencils at 100 Hz).
+pub const POINT_MASS_RESOLUTION_M2: f64 = 1e-6;
+
 /// The inequalities of a real body that (m, I_c) break: m > 0, and the checks of
-/// [`physical_violations`] (positive semi-definite, the triangle inequalities), with their tolerance.
-fn violations(mass: f64, com: &Vector3<f64>, inertia: &Matrix3<f64>) -> Vec<String> {
+/// [`physical_violations_within`] (positive semi-definite, the triangle inequalities) by
+/// more than their tolerance, three standard deviations `sigma` of the inertia and
+/// [`POINT_MASS_RESOLUTION_M2`]·m (an estimate within its error of a real body is one).
+fn violations(mass: f64, com: &Vector3<f64>, inertia: &Matrix3<f64>, sigma: f64) -> Vec<String> {
     let mut v = Vec::new();
     if mass.is_nan() || mass <= 0.0 {
         v.push(format!("m > 0 (m = {mass:.6e} kg)"));
     }
     let body = Inertial { mass, rho: *com, inertia: *inertia };
-    v.extend(physical_violations("payload", &body).iter().filter(|x| x.rule != "mass ≥ 0").map(ToString::to_string));
+    let broken = physical_violations_within("payload", &body, 3.0 * sigma + POINT_MASS_RESOLUTION_M2 * mass.abs());
+    v.extend(broken.iter().filter(|x| x.rule != "mass ≥ 0").map(ToString::to_string));
     v
 }
 

@@ -175,6 +175,12 @@ impl std::fmt::Display for InertiaViolation {
 /// assert_eq!(physical_violations("bad", &bad)[0].rule, "I_xx + I_yy ≥ I_zz");
 /// ```
 pub fn physical_violations(name: &str, body: &Inertial) -> Vec<InertiaViolation> {
+    physical_violations_within(name, body, 0.0)
+}
+
+/// [`physical_violations`] with `extra` kg·m² added to the tolerance ε: for an estimate, the
+/// inequalities it breaks by more than its uncertainty.
+pub fn physical_violations_within(name: &str, body: &Inertial, extra: f64) -> Vec<InertiaViolation> {
     // Six significant digits, shortest form (0.3, not 3.0000000000000004e-1).
     let g = |x: f64| format!("{:.5e}", x).parse::<f64>().map_or_else(|_| x.to_string(), |r| r.to_string());
     let mut out = Vec::new();
@@ -189,7 +195,7 @@ pub fn physical_violations(name: &str, body: &Inertial) -> Vec<InertiaViolation>
         fail("finite", format!("I = {:?} kg·m²", i.as_slice()));
         return out;
     }
-    let eps = PHYSICAL_TOLERANCE * i.trace().abs() + INERTIA_FLOOR * body.mass.abs();
+    let eps = PHYSICAL_TOLERANCE * i.trace().abs() + INERTIA_FLOOR * body.mass.abs() + extra.max(0.0);
     let asym = (i - i.transpose()).amax();
     if asym > eps {
         fail("symmetric", format!("|I − Iᵀ| = {} kg·m² > tolerance {}", g(asym), g(eps)));

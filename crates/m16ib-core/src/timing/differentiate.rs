@@ -120,12 +120,25 @@ pub fn derivative_weights(x0: f64, x: &[f64], order: usize) -> Vec<f64> {
 /// assert!((qd[2][0] - 0.5).abs() < 1e-12 && (qdd[5][0] - 2.0).abs() < 1e-9);
 /// ```
 pub fn rates_on_times(q: &[Vector6<f64>], t: &[f64]) -> Result<SampledRates> {
+    rates_on_stencils(q, t, 3, 4)
+}
+
+/// (θ̇_k, θ̈_k) of angles sampled at increasing times `t` from stencils of `n1` and `n2`
+/// points around each sample (shifted inside at the ends), with the weights of
+/// [`derivative_weights`]: accurate to order n1 − 1 and n2 − 2. [`rates_on_times`] is
+/// (3, 4); (5, 6) is fourth order in both, for identification, where the O(h²) error of
+/// the second-order stencils would bias the inertia (at 100 Hz on a 0.5 Hz harmonic,
+/// θ̈ is 8e-5 off relative, 1e-8 with (5, 6)).
+pub fn rates_on_stencils(q: &[Vector6<f64>], t: &[f64], n1: usize, n2: usize) -> Result<SampledRates> {
     let n = q.len();
-    if n < MIN_SAMPLES || t.len() != n {
+    if n < MIN_SAMPLES.max(n1).max(n2) || t.len() != n {
         return Err(Error::invalid(
             "rates",
             "central",
-            format!("second-order differences need at least {MIN_SAMPLES} samples and one time each, the trajectory has {n}"),
+            format!(
+                "differences need at least {} samples and one time each, the trajectory has {n}",
+                MIN_SAMPLES.max(n1).max(n2)
+            ),
         ));
     }
     if let Some(k) =
@@ -138,12 +151,12 @@ pub fn rates_on_times(q: &[Vector6<f64>], t: &[f64]) -> Result<SampledRates> {
         ));
     }
     let stencil = |k: usize, len: usize, q: &[Vector6<f64>], order: usize| {
-        let s = k.saturating_sub(1).min(n - len);
+        let s = k.saturating_sub((len - 1) / 2).min(n - len);
         let w = derivative_weights(t[k], &t[s..s + len], order);
         w.iter().zip(&q[s..s + len]).fold(Vector6::zeros(), |acc, (w, q)| acc + *w * q)
     };
-    let qd = (0..n).map(|k| stencil(k, 3, q, 1)).collect();
-    let qdd = (0..n).map(|k| stencil(k, 4, q, 2)).collect();
+    let qd = (0..n).map(|k| stencil(k, n1, q, 1)).collect();
+    let qdd = (0..n).map(|k| stencil(k, n2, q, 2)).collect();
     Ok((qd, qdd))
 }
 
