@@ -98,6 +98,18 @@ fn a_bag_m16ib_wrote_gives_every_command_the_same_motion() {
         s(&sim),
     ]));
     assert!(sim.join("lift.ros2.sim.csv").is_file());
+    // An output in the bag's place (the Foxglove log STEM.mcap of the stem `lift.ros2`) is
+    // refused before anything is written; the bag stays as it was.
+    let before = std::fs::read(&bag).unwrap();
+    let o = m16ib(&["dynamics", "--bag", s(&bag), "--topic", "/joint_trajectory", "--no-plots", "--out", s(&plan)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("would overwrite the input"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(std::fs::read(&bag).unwrap(), before);
+    assert!(!plan.join("lift.ros2.csv").exists());
     // --index picks a plan: a stream of joint states has none.
     let never = dir.join("never");
     let o = m16ib(&["dynamics", "--bag", s(&bag), "--topic", "/joint_states", "--index", "0", "--out", s(&never)]);

@@ -473,13 +473,29 @@ fn write_journal(jdir: &Path, entries: &[Entry]) -> Result<PathBuf> {
         let backup = e.backup.as_ref().map_or("-".to_string(), |b| hex(&relative(jdir, b)));
         text += &format!("{} {} {backup}\n", hex(&relative(jdir, &e.target)), hex(&relative(jdir, &e.tmp)));
     }
-    let (path, mut f) = create_exclusive(std::iter::repeat_with(|| jdir.join(name("jnl"))), None)
+    // Written whole under a temporary's name, then linked to a journal's: a run killed while
+    // writing it leaves a temporary (removed as any), never a torn journal.
+    let (tmp, mut f) = create_exclusive(std::iter::repeat_with(|| jdir.join(name("tmp"))), None)
         .map_err(|source| Error::Io { action: "write", path: jdir.to_path_buf(), source })?;
-    let written = f.write_all(text.as_bytes()).and_then(|()| f.sync_all());
-    written.map(|()| path.clone()).map_err(|source| {
-        let _ = fs::remove_file(&path);
-        Error::Io { action: "write", path, source }
-    })
+    let fail = |source, at: &Path| {
+        let _ = fs::remove_file(&tmp);
+        Error::Io { action: "write", path: at.to_path_buf(), source }
+    };
+    f.write_all(text.as_bytes()).and_then(|()| f.sync_all()).map_err(|e| fail(e, &tmp))?;
+    drop(f);
+    for _ in 0..100 {
+        let path = jdir.join(name("jnl"));
+        match fs::hard_link(&tmp, &path) {
+            Ok(()) => {
+                let _ = fs::remove_file(&tmp);
+                return Ok(path);
+            }
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
+            // A file system without hard links: the rename (the name is random and fresh).
+            Err(_) => return fs::rename(&tmp, &path).map(|()| path.clone()).map_err(|e| fail(e, &path)),
+        }
+    }
+    Err(fail(io::Error::new(io::ErrorKind::AlreadyExists, "no free journal name"), jdir))
 }
 
 /// Undoes a commit: every backup back onto its target, every target that had

@@ -118,7 +118,8 @@ pub fn dynamics(robot: &Robot, input: &Trajectory, rates: SampleRates) -> Result
                 return Err(Error::invalid(
                     "rates",
                     "file",
-                    "the input has no qd and qdd columns (a CSV written by `lift` has them)",
+                    "the input has no qd and qdd (a CSV written by `lift` has them, as does a plan with \
+                     velocities and accelerations; a recorded or resampled stream does not)",
                 ));
             }
             (input.qd.clone(), input.qdd.clone())
