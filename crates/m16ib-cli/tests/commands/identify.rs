@@ -1,7 +1,7 @@
 //! `m16ib identify` on a log written here: the torques of the report-form recursion with a
 //! known payload along a multi-sine motion, in lift.csv's format; and logs it must refuse.
 
-use crate::support::{json, m16ib, s};
+use crate::support::{json, m16ib, s, PAYLOAD_7KG};
 use m16ib_core::dynamics::rnea::rnea;
 use m16ib_core::{io::csv::to_csv_string, Payload, Robot, Trajectory};
 use nalgebra::{Matrix3, Vector3, Vector6};
@@ -119,19 +119,7 @@ fn logs_that_cannot_identify_a_payload_are_refused_and_nothing_is_written() {
 fn excite_then_identify_gives_the_payload_back() {
     let dir = scratch!("excite_identify");
     let plan = dir.join("plan");
-    let o = m16ib(&[
-        "excite",
-        "--mass",
-        "7",
-        "--payload-com",
-        "0.05,-0.02,0.12",
-        "--payload-inertia",
-        "0.08,0.06,0.05,0.01,-0.005,0.004",
-        "--no-plots",
-        "--no-mcap",
-        "--out",
-        s(&plan),
-    ]);
+    let o = m16ib(&[&["excite"][..], &PAYLOAD_7KG, &["--no-plots", "--no-mcap", "--out", s(&plan)]].concat());
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(stdout.contains("condition number of the payload regressor") && stdout.contains("random"), "{stdout}");

@@ -2,7 +2,7 @@
 //! `retime`, `simulate` and `identify` to the same numbers as the files they came from.
 //! (Bags of other writers, rosbags' and the MCAP project's readers: tests/python/test_ros2.py.)
 
-use crate::support::{json, m16ib, numbers, ok, s};
+use crate::support::{json, m16ib, numbers, ok, s, PAYLOAD_7KG};
 
 #[test]
 fn a_bag_m16ib_wrote_gives_every_command_the_same_motion() {
@@ -122,20 +122,7 @@ fn a_bag_m16ib_wrote_gives_every_command_the_same_motion() {
 fn the_payload_is_identified_from_the_joint_states_of_a_bag() {
     let dir = scratch!("identify_bag");
     let run = dir.join("run");
-    ok(&m16ib(&[
-        "excite",
-        "--mass",
-        "7",
-        "--payload-com",
-        "0.05,-0.02,0.12",
-        "--payload-inertia",
-        "0.08,0.06,0.05,0.01,-0.005,0.004",
-        "--ros2",
-        "--no-plots",
-        "--no-mcap",
-        "--out",
-        s(&run),
-    ]));
+    ok(&m16ib(&[&["excite"][..], &PAYLOAD_7KG, &["--ros2", "--no-plots", "--no-mcap", "--out", s(&run)]].concat()));
     let out = dir.join("out");
     let o =
         m16ib(&["identify", "--bag", s(&run.join("excite.ros2.mcap")), "--topic", "/joint_states", "--out", s(&out)]);

@@ -52,3 +52,7 @@ pub fn json(path: &Path) -> serde_json::Value {
 pub fn numbers(csv: &str) -> Vec<Vec<f64>> {
     csv.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect()
 }
+
+/// The payload of the identification tests, as flags: 7 kg at (50, −20, 120) mm with a full inertia.
+pub const PAYLOAD_7KG: [&str; 6] =
+    ["--mass", "7", "--payload-com", "0.05,-0.02,0.12", "--payload-inertia", "0.08,0.06,0.05,0.01,-0.005,0.004"];
