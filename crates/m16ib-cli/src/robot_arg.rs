@@ -10,9 +10,10 @@ use std::path::Path;
 
 use m16ib_core::io::payload_file::read_payload_file;
 use m16ib_core::io::robot_file::read_robot_file;
+use m16ib_core::model::inertia::inertia_of_entries;
 use m16ib_core::model::presets::{self, Preset};
 use m16ib_core::{Error, Payload, Result, Robot};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 /// The payload of `--payload FILE`, or of `--mass`, `--payload-com` and `--payload-inertia`
 /// (F_7; a point mass at O_7 without the last two).
@@ -21,8 +22,7 @@ pub fn payload(args: &RobotArgs) -> Result<Payload> {
         return read_payload_file(path);
     }
     let com = Vector3::from(args.payload_com.unwrap_or([0.0; 3]));
-    let [ixx, iyy, izz, ixy, ixz, iyz] = args.payload_inertia.unwrap_or([0.0; 6]);
-    let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    let inertia = inertia_of_entries(args.payload_inertia.unwrap_or([0.0; 6]));
     Payload::new(args.mass, com, inertia)
 }
 

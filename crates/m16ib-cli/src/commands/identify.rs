@@ -10,6 +10,7 @@ use std::time::Instant;
 use m16ib_core::jobs::dynamics::{dynamics, read_trajectory, SampleRates};
 use m16ib_core::jobs::identify::{identify_payload, to_json_string, IdentifySpec};
 use m16ib_core::math::choice::Choice;
+use m16ib_core::model::inertia::{inertia_entries, INERTIA_ENTRIES};
 use m16ib_core::timing::differentiate::rates_on_stencils;
 use m16ib_core::{Error, Result};
 
@@ -116,17 +117,7 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
     for (k, axis) in ["x", "y", "z"].iter().enumerate() {
         say!("com {axis}           {:12.6} ± {:.6} m", e.com[k], e.com_std[k]);
     }
-    for (k, (name, v)) in [
-        ("IXX", i[(0, 0)]),
-        ("IYY", i[(1, 1)]),
-        ("IZZ", i[(2, 2)]),
-        ("IXY", i[(0, 1)]),
-        ("IXZ", i[(0, 2)]),
-        ("IYZ", i[(1, 2)]),
-    ]
-    .into_iter()
-    .enumerate()
-    {
+    for (k, (name, v)) in INERTIA_ENTRIES.iter().zip(inertia_entries(i)).enumerate() {
         say!("inertia {name}     {v:12.6} ± {:.6} kg·m² (about the centre of mass, F7 axes)", e.inertia_std[k]);
     }
     if let Some(f) = e.friction {
@@ -148,18 +139,12 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
     );
     if e.physical {
         say!("a physical body: use it with --payload {}", a.out.join(format!("{stem}.payload.json")).display());
+        let list = |v: &[f64]| v.iter().map(ToString::to_string).collect::<Vec<_>>().join(",");
         say!(
-            "  (or as --mass {} --payload-com {},{},{} --payload-inertia {},{},{},{},{},{})",
+            "  (or as --mass {} --payload-com {} --payload-inertia {})",
             e.mass,
-            e.com.x,
-            e.com.y,
-            e.com.z,
-            i[(0, 0)],
-            i[(1, 1)],
-            i[(2, 2)],
-            i[(0, 1)],
-            i[(0, 2)],
-            i[(1, 2)]
+            list(e.com.as_slice()),
+            list(&inertia_entries(i))
         );
     } else {
         say!("no real body has these parameters: {}", e.violations.join("; "));

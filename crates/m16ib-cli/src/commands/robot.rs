@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use m16ib_core::model::inertia::inertia_entries;
 use m16ib_core::model::inertia::{Inertial, PHYSICAL_TOLERANCE};
 use m16ib_core::{Error, Kinematics, Payload, Pose, Result, Robot, NJ};
 
@@ -54,20 +55,13 @@ fn xyz_rpy(p: &Pose) -> String {
 }
 
 fn body(s: &mut String, label: &str, name: &str, m: &Inertial) {
-    let (r, i) = (m.rho, m.inertia);
+    let list = |v: &[f64]| v.iter().map(|x| format!("{x:.6}")).collect::<Vec<_>>().join(", ");
     let _ = writeln!(
         s,
-        "  {label:<3} {name:<14} {:>9.4}  ({:.6}, {:.6}, {:.6})  ({:.6}, {:.6}, {:.6}, {:.6}, {:.6}, {:.6})",
+        "  {label:<3} {name:<14} {:>9.4}  ({})  ({})",
         m.mass,
-        r.x,
-        r.y,
-        r.z,
-        i[(0, 0)],
-        i[(1, 1)],
-        i[(2, 2)],
-        i[(0, 1)],
-        i[(0, 2)],
-        i[(1, 2)]
+        list(m.rho.as_slice()),
+        list(&inertia_entries(&m.inertia))
     );
 }
 

@@ -16,13 +16,13 @@
 
 use std::path::Path;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use serde_json::value::RawValue;
 
 use crate::io::input::read_bounded;
 use crate::io::json_table::object_entries;
 use crate::math::error::{Error, Result};
-use crate::model::inertia::Payload;
+use crate::model::inertia::{inertia_of_entries, Payload};
 
 /// Largest payload file read (bytes): `identify` writes about 3 kB.
 pub const MAX_PAYLOAD_FILE_BYTES: u64 = 1 << 20;
@@ -99,9 +99,9 @@ pub fn parse_payload_file(text: &str) -> Result<Payload> {
         |k: &str| Error::parse(last, format!("no key `{k}`: a payload file has `mass_kg`, `com_m` and `inertia_kgm2`"));
     let mass = mass.ok_or_else(|| missing("mass_kg"))?;
     let [x, y, z] = com.ok_or_else(|| missing("com_m"))?;
-    let [ixx, iyy, izz, ixy, ixz, iyz] = inertia.ok_or_else(|| missing("inertia_kgm2"))?;
+    let entries = inertia.ok_or_else(|| missing("inertia_kgm2"))?;
     let line_of = |k: &str| seen.iter().find(|(s, _)| *s == k).map_or(last, |(_, l)| *l);
-    let i = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    let i = inertia_of_entries(entries);
     Payload::new(mass, Vector3::new(x, y, z), i).map_err(|e| {
         let key = match &e {
             Error::InvalidParameter { name: "mass", .. } => "mass_kg",

@@ -29,7 +29,7 @@ use crate::dynamics::motor::sign;
 use crate::dynamics::regressor::{payload_of_parameters, NP};
 use crate::math::consts::{MAX_MASS, NJ};
 use crate::math::error::{Error, Result};
-use crate::model::inertia::{physical_violations_within, Inertial};
+use crate::model::inertia::{inertia_entries, physical_violations_within, Inertial};
 use crate::model::robot::Robot;
 
 /// The payload parameters' names, in π's order.
@@ -247,18 +247,9 @@ pub fn identify_payload(
     let out = |pi: &SMatrix<f64, NP, 1>| -> SMatrix<f64, NP, 1> {
         let (m, c, i) =
             payload_of_parameters(pi).unwrap_or((f64::NAN, Vector3::repeat(f64::NAN), Matrix3::repeat(f64::NAN)));
-        SMatrix::<f64, NP, 1>::from_column_slice(&[
-            m,
-            c.x,
-            c.y,
-            c.z,
-            i[(0, 0)],
-            i[(1, 1)],
-            i[(2, 2)],
-            i[(0, 1)],
-            i[(0, 2)],
-            i[(1, 2)],
-        ])
+        let mut v = SMatrix::<f64, NP, 1>::from_column_slice(&[m, c.x, c.y, c.z, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        v.fixed_rows_mut::<6>(4).copy_from_slice(&inertia_entries(&i));
+        v
     };
     let mut jac = SMatrix::<f64, NP, NP>::zeros();
     for k in 0..NP {
@@ -362,7 +353,7 @@ pub fn to_json_string(e: &PayloadEstimate, robot: &Robot) -> Result<String> {
         "samples": e.samples,
         "mass_kg": e.mass,
         "com_m": [e.com.x, e.com.y, e.com.z],
-        "inertia_kgm2": [i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 1)], i[(0, 2)], i[(1, 2)]],
+        "inertia_kgm2": inertia_entries(i),
         "std": {
             "mass_kg": e.mass_std,
             "com_m": [e.com_std.x, e.com_std.y, e.com_std.z],

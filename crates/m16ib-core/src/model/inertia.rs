@@ -38,6 +38,20 @@ pub fn parallel_axis(i_c: &Matrix3<f64>, m: f64, d: &Vector3<f64>) -> Matrix3<f6
     i_c + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m
 }
 
+/// The names of a symmetric inertia's six entries, in the order of `--payload-inertia`, the
+/// payload file and every printed inertia: IXX, IYY, IZZ, IXY, IXZ, IYZ (the tensor's entries).
+pub const INERTIA_ENTRIES: [&str; 6] = ["IXX", "IYY", "IZZ", "IXY", "IXZ", "IYZ"];
+
+/// The six entries of `i` in [`INERTIA_ENTRIES`]' order.
+pub fn inertia_entries(i: &Matrix3<f64>) -> [f64; 6] {
+    [i[(0, 0)], i[(1, 1)], i[(2, 2)], i[(0, 1)], i[(0, 2)], i[(1, 2)]]
+}
+
+/// The symmetric tensor of six entries in [`INERTIA_ENTRIES`]' order.
+pub fn inertia_of_entries([ixx, iyy, izz, ixy, ixz, iyz]: [f64; 6]) -> Matrix3<f64> {
+    Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
+}
+
 /// One rigid body from parts whose mass, centre of mass (`rho`) and
 /// centroidal inertia are all in one frame: the total mass, its centre of
 /// mass and its centroidal inertia Σ [`parallel_axis`](I_j, m_j, c_j − c).
