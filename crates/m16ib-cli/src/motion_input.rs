@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use m16ib_core::jobs::dynamics::SampleRates;
 use m16ib_core::timing::differentiate::is_uniform;
 use m16ib_core::timing::resample::resample;
 use m16ib_core::{io::csv::TIME_TOLERANCE, Error, Result, Robot, Trajectory};
@@ -27,6 +28,20 @@ pub struct Input {
     pub path: std::path::PathBuf,
     /// Whether the samples are uniform in time.
     pub uniform: bool,
+}
+
+impl Input {
+    /// How the samples are differentiated by default where the input decides (a bag's plan,
+    /// identify's log): their own rates when they have velocities and accelerations, else
+    /// central differences.
+    pub fn default_rates(&self) -> SampleRates {
+        let n = self.traj.len();
+        if self.traj.qd.len() == n && self.traj.qdd.len() == n {
+            SampleRates::Given
+        } else {
+            SampleRates::Central
+        }
+    }
 }
 
 /// The input of `file` (read by `read`, named `--flag`), or of the bag of `bag`, for `robot`'s

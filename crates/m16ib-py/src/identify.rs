@@ -1,8 +1,7 @@
 //! `m16ib.identify_payload`: the core's payload identification from logged torques,
 //! and its result `m16ib.PayloadEstimate`.
 
-use m16ib_core::jobs::identify::{identify_payload as identify, IdentifySpec, PayloadEstimate};
-use m16ib_core::timing::differentiate::central_difference_rates;
+use m16ib_core::jobs::identify::{identification_rates, identify_payload as identify, IdentifySpec, PayloadEstimate};
 use m16ib_core::{Payload, NJ};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -143,7 +142,7 @@ impl PyPayloadEstimate {
 ///     tau: (N, 6) measured joint torques (N·m, joint side, the recursion's sign).
 ///     t: (N,) the sample times (s), uniform; with `dt`, one of the two is enough.
 ///     qd, qdd: (N, 6) rates and accelerations; else derived from q (sampled at `t` or
-///         every `dt`) by second-order central differences (noise in q is amplified).
+///         every `dt`) by fourth-order central differences (noise in q is amplified).
 ///     dt: the sample period (s) when qd and qdd are not given and t is not.
 ///     friction: also each joint's viscous and Coulomb friction.
 ///     known_mass: the mass (kg) when it is known; the rest is estimated.
@@ -181,7 +180,8 @@ pub fn identify_payload(
             if !(dt.is_finite() && dt > 0.0) {
                 return Err(value_error("dt", format!("must be a sample period > 0 (s), got {dt}")));
             }
-            central_difference_rates(&q, dt).map_err(core_error)?
+            let t: Vec<f64> = (0..q.len()).map(|k| k as f64 * dt).collect();
+            identification_rates(&q, &t).map_err(core_error)?
         }
         _ => return Err(value_error("qd", "give qd and qdd together, or t or dt to derive them from q")),
     };

@@ -22,7 +22,6 @@
 //! ignored (and named); a robot joint missing from a message is an error naming it. Every
 //! error names the topic, the message's index on it and the field.
 
-use std::borrow::Cow;
 use std::path::Path;
 
 use byteorder::{BigEndian, LittleEndian};
@@ -175,13 +174,14 @@ pub struct BagMotion {
 }
 
 /// One topic's messages as the stream gave them.
-struct Topic<'a> {
+struct Topic {
     name: String,
     type_name: String,
     schema_encoding: String,
-    schema: Cow<'a, [u8]>,
+    schema: Vec<u8>,
     message_encoding: String,
-    messages: Vec<(u64, Cow<'a, [u8]>)>,
+    /// Log time and data of each message (the data of a topic m16ib does not read dropped).
+    messages: Vec<(u64, Vec<u8>)>,
 }
 
 fn invalid(what: impl ToString, reason: impl Into<String>) -> Error {
@@ -236,7 +236,7 @@ pub fn parse_bag(bytes: &[u8], joints: &[String; NJ], spec: &BagSpec<'_>) -> Res
     // Every chunk's CRC checked (a chunk damaged in its messages is an error, not other numbers).
     let stream = mcap::MessageStream::new_with_options(bytes, mcap::read::Options::ValidateChunkCrcs.into())
         .map_err(|e| invalid("the file", format!("is not a readable MCAP file: {e}")))?;
-    let mut topics: Vec<Topic<'static>> = Vec::new();
+    let mut topics: Vec<Topic> = Vec::new();
     for (k, m) in stream.enumerate() {
         let m = m.map_err(|e| match e {
             mcap::McapError::UnsupportedCompression(c) => invalid(
@@ -254,8 +254,8 @@ pub fn parse_bag(bytes: &[u8], joints: &[String; NJ], spec: &BagSpec<'_>) -> Res
             Some(i) => i,
             None => {
                 let (type_name, schema_encoding, schema) = match &ch.schema {
-                    Some(s) => (s.name.clone(), s.encoding.clone(), Cow::Owned(s.data.to_vec())),
-                    None => (String::new(), String::new(), Cow::Owned(Vec::new())),
+                    Some(s) => (s.name.clone(), s.encoding.clone(), s.data.to_vec()),
+                    None => (String::new(), String::new(), Vec::new()),
                 };
                 topics.push(Topic {
                     name: ch.topic.clone(),
@@ -272,7 +272,7 @@ pub fn parse_bag(bytes: &[u8], joints: &[String; NJ], spec: &BagSpec<'_>) -> Res
         if topics[at].messages.len() >= MAX_POINTS {
             return Err(invalid(format!("topic {}", ch.topic), format!("has more than {MAX_POINTS} messages")));
         }
-        topics[at].messages.push((m.log_time, if keep { m.data } else { Cow::Owned(Vec::new()) }));
+        topics[at].messages.push((m.log_time, if keep { m.data.into_owned() } else { Vec::new() }));
     }
     let topic = choose(&topics, spec.topic)?;
     let kind = Kind::of(&topic.type_name).ok_or_else(|| {
@@ -355,8 +355,8 @@ fn supported() -> String {
 }
 
 /// The topic named, or the only one of a supported type.
-fn choose<'t>(topics: &'t [Topic<'_>], wanted: Option<&str>) -> Result<&'t Topic<'t>> {
-    let list = |ts: &[&Topic<'_>]| {
+fn choose<'t>(topics: &'t [Topic], wanted: Option<&str>) -> Result<&'t Topic> {
+    let list = |ts: &[&Topic]| {
         ts.iter()
             .map(|t| {
                 format!(
@@ -369,7 +369,7 @@ fn choose<'t>(topics: &'t [Topic<'_>], wanted: Option<&str>) -> Result<&'t Topic
             .collect::<Vec<_>>()
             .join("; ")
     };
-    let all: Vec<&Topic<'_>> = topics.iter().collect();
+    let all: Vec<&Topic> = topics.iter().collect();
     if let Some(name) = wanted {
         return topics.iter().find(|t| t.name == name).ok_or_else(|| {
             Error::invalid(
@@ -379,7 +379,7 @@ fn choose<'t>(topics: &'t [Topic<'_>], wanted: Option<&str>) -> Result<&'t Topic
             )
         });
     }
-    let candidates: Vec<&Topic<'_>> = topics.iter().filter(|t| Kind::of(&t.type_name).is_some()).collect();
+    let candidates: Vec<&Topic> = topics.iter().filter(|t| Kind::of(&t.type_name).is_some()).collect();
     match candidates.len() {
         1 => Ok(candidates[0]),
         0 => Err(invalid(

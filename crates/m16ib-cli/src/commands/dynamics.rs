@@ -49,8 +49,7 @@ pub fn run(a: &DynamicsArgs) -> Result<ExitCode> {
     let input = read_input(a.trj.as_deref(), "trj", &a.bag, &robot, read_trajectory)?;
     let stem = input.stem.clone();
     let target_name = PathBuf::from(format!("{stem}.csv"));
-    let given = input.traj.qd.len() == input.traj.len() && input.traj.qdd.len() == input.traj.len();
-    let rates = a.rates.unwrap_or(if a.bag.bag.is_some() && given { SampleRates::Given } else { SampleRates::Central });
+    let rates = a.rates.unwrap_or(if a.bag.bag.is_some() { input.default_rates() } else { SampleRates::Central });
     let traj = dynamics(&robot, &input.traj, rates)?;
     let measured = &input.measured;
     let (traj, summary, json) =

@@ -8,10 +8,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use m16ib_core::jobs::dynamics::{dynamics, read_trajectory, SampleRates};
-use m16ib_core::jobs::identify::{identify_payload, to_json_string, IdentifySpec};
+use m16ib_core::jobs::identify::{identification_rates, identify_payload, to_json_string, IdentifySpec};
 use m16ib_core::math::choice::Choice;
 use m16ib_core::model::inertia::{inertia_entries, INERTIA_ENTRIES};
-use m16ib_core::timing::differentiate::rates_on_stencils;
 use m16ib_core::{Error, Result};
 
 use crate::args::{choice, finite_f64, BagArgs, ChainArgs, RobotArgs};
@@ -60,6 +59,7 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
     let (robot, _) = load_robot(&robot_args, false)?;
     let input = read_input(a.log.as_deref(), "log", &a.bag, &robot, read_trajectory)?;
     let stem = input.stem.clone();
+    let rates = a.rates.unwrap_or(input.default_rates());
     let mut log = input.traj;
     if a.bag.bag.is_some() {
         if input.measured.len() != log.len() {
@@ -77,11 +77,6 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
             "has no tau1…tau6 columns: the measured torques are needed",
         ));
     }
-    let rates = a.rates.unwrap_or(if log.qd.len() == log.len() && log.qdd.len() == log.len() {
-        SampleRates::Given
-    } else {
-        SampleRates::Central
-    });
     if rates != SampleRates::Given {
         eprintln!(
             "warning: the joint rates and accelerations are derived from the logged angles ({} differences): \
@@ -89,9 +84,8 @@ pub fn run(a: &IdentifyArgs) -> Result<ExitCode> {
             if rates == SampleRates::Central { "fourth-order central" } else { rates.name() }
         );
     }
-    // Derived rates by fourth-order stencils: the second-order ones' O(h²) error biases the inertia.
     if rates == SampleRates::Central {
-        let (qd, qdd) = rates_on_stencils(&log.q, &log.t, 5, 6)?;
+        let (qd, qdd) = identification_rates(&log.q, &log.t)?;
         (log.qd, log.qdd) = (qd, qdd);
     }
     let rated = dynamics(&robot, &log, if rates == SampleRates::Central { SampleRates::Given } else { rates })?;

@@ -14,7 +14,7 @@ use crate::args::{vec6, BagArgs, RobotArgs, VisualArgs};
 use crate::motion_input::read_input;
 use crate::outputs::{self, write_run, Run};
 use crate::robot_arg::load_robot;
-use m16ib_core::jobs::dynamics::{dynamics, SampleRates};
+use m16ib_core::jobs::dynamics::dynamics;
 
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
@@ -68,9 +68,7 @@ pub fn run(a: &SimulateArgs) -> Result<ExitCode> {
                 "simulate integrates at the plan's sample period: uneven samples need --resample DT",
             ));
         }
-        let t = &input.traj;
-        let given = t.qd.len() == t.len() && t.qdd.len() == t.len();
-        dynamics(&robot, t, if given { SampleRates::Given } else { SampleRates::Central })?
+        dynamics(&robot, &input.traj, input.default_rates())?
     } else {
         input.traj
     };

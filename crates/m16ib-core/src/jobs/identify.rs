@@ -31,6 +31,7 @@ use crate::math::consts::{MAX_MASS, NJ};
 use crate::math::error::{Error, Result};
 use crate::model::inertia::{inertia_entries, physical_violations_within, Inertial};
 use crate::model::robot::Robot;
+use crate::timing::differentiate::{rates_on_stencils, SampledRates};
 
 /// The payload parameters' names, in π's order.
 pub const PARAMETER_NAMES: [&str; NP] =
@@ -39,6 +40,14 @@ pub const PARAMETER_NAMES: [&str; NP] =
 /// A null direction of the normal matrix below this share of its largest eigenvalue
 /// counts as not excited (a condition number of the regressor above 10⁶).
 const UNEXCITED: f64 = 1e-12;
+
+/// θ̇ and θ̈ of angles sampled at increasing times `t`, as identification derives them when a
+/// log has no rates: fourth-order stencils ([`rates_on_stencils`] with 5 and 6 points). The
+/// second-order ones' O(h²) error would bias the inertia: at 100 Hz on the default excitation
+/// a point mass came out with 1e-4 kg·m², with these 1e-8.
+pub fn identification_rates(q: &[Vector6<f64>], t: &[f64]) -> Result<SampledRates> {
+    rates_on_stencils(q, t, 5, 6)
+}
 
 /// What to estimate.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
